@@ -1,0 +1,144 @@
+// Graph theory of §2.3 and the improved consensus protocol Eq. 25-26, checked against the paper's
+// matrix forms (Eq. 33-34) and its stability claim (Eq. 38-39) on the pure consensus system.
+#include <catch2/catch.hpp>
+
+#include "iapf/consensus.hpp"
+#include "iapf/graph.hpp"
+
+#include <random>
+
+using namespace iapf;
+
+namespace {
+MatrixX<double> diamond_adjacency() {  // Eq. 42
+  MatrixX<double> a(4, 4);
+  a << 0, 2, 2, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 2, 2, 0;
+  return a;
+}
+}  // namespace
+
+TEST_CASE("the diamond's Laplacian is L = D - A (Eq. 34) with in-degrees 4", "[graph]") {
+  const CommunicationGraph<double> g(diamond_adjacency());
+  const MatrixX<double> L = g.laplacian();
+  for (int i = 0; i < 4; ++i) {
+    CHECK(L(i, i) == 4.0);
+    CHECK(L.row(i).sum() == 0.0);  // rows of a Laplacian sum to zero
+    for (int j = 0; j < 4; ++j)
+      if (i != j) CHECK(L(i, j) == -diamond_adjacency()(i, j));
+  }
+  CHECK(g.neighbours(0) == std::vector<std::size_t>{1, 2});
+  CHECK(g.neighbours(1) == std::vector<std::size_t>{0, 3});
+  CHECK(g.is_symmetric());
+  CHECK(g.has_spanning_tree());
+  CHECK(g.validate(true).empty());
+}
+
+TEST_CASE("assumption 3: a graph with a cut-off UAV has no spanning tree", "[graph]") {
+  MatrixX<double> a = diamond_adjacency();
+  a.row(3).setZero();
+  a.col(3).setZero();
+  const CommunicationGraph<double> g(a);
+  CHECK_FALSE(g.has_spanning_tree());
+  const ConfigIssues issues = g.validate(true);
+  REQUIRE(issues.size() == 1);
+  CHECK_THAT(issues[0].message, Catch::Contains("spanning tree"));
+}
+
+TEST_CASE("a directed chain 1 -> 2 -> 3 has a spanning tree rooted at UAV 1", "[graph]") {
+  MatrixX<double> a = MatrixX<double>::Zero(3, 3);
+  a(1, 0) = 1;  // UAV 2 receives from UAV 1
+  a(2, 1) = 1;  // UAV 3 receives from UAV 2
+  const CommunicationGraph<double> g(a);
+  CHECK(g.spanning_tree_root() == 0);
+  CHECK(g.validate(false).empty());
+  CHECK_FALSE(g.validate(true).empty());  // not symmetric
+}
+
+TEST_CASE("graph validation names each bad entry", "[graph]") {
+  MatrixX<double> a = diamond_adjacency();
+  a(0, 0) = 1;
+  a(1, 3) = -2;
+  a(2, 3) = 5;
+  const ConfigIssues issues = CommunicationGraph<double>(a).validate(true);
+  std::vector<std::string> paths;
+  for (const auto& i : issues) paths.push_back(i.path);
+  CHECK(std::find(paths.begin(), paths.end(), "[0][0]") != paths.end());
+  CHECK(std::find(paths.begin(), paths.end(), "[1][3]") != paths.end());
+  CHECK(std::find(paths.begin(), paths.end(), "[2][3]") != paths.end());
+}
+
+TEST_CASE("summing Eq. 25 over neighbours equals the matrix form -g1 L x_hat - g2 L v_hat (Eq. 33)",
+          "[consensus]") {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0, 10);
+  const MatrixX<double> A = diamond_adjacency();
+  const MatrixX<double> L = CommunicationGraph<double>(A).laplacian();
+  ConsensusGains<double> g;
+  std::vector<FormationError<double>> e(4);
+  MatrixX<double> X(4, 3), Vv(4, 3);
+  for (int i = 0; i < 4; ++i) {
+    e[i].position = Vec3<double>(n(rng), n(rng), n(rng));
+    e[i].velocity = Vec3<double>(n(rng), n(rng), n(rng));
+    X.row(i) = e[i].position.transpose();
+    Vv.row(i) = e[i].velocity.transpose();
+  }
+  const MatrixX<double> matrix_form = -g.gamma1 * L * X - g.gamma2 * L * Vv;
+  for (int i = 0; i < 4; ++i) {
+    Vec3<double> u = Vec3<double>::Zero();
+    for (int j = 0; j < 4; ++j) u += consensus_term(e[i], e[j], A(i, j), g);
+    CHECK((u - matrix_form.row(i).transpose()).norm() < 1e-12 * (1 + u.norm()));
+  }
+}
+
+TEST_CASE("without potential fields Eq. 25 reaches consensus (Eq. 30) and V(t) of Eq. 38 never rises",
+          "[consensus]") {
+  // Closed loop x_hat' = v_hat, v_hat' = u_c (Eq. 29 with F_us = 0), integrated finely.
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0, 5);
+  const MatrixX<double> A = diamond_adjacency();
+  const MatrixX<double> L = CommunicationGraph<double>(A).laplacian();
+  ConsensusGains<double> g;
+  g.gamma1 = 0.05;  // faster than §5.1's 0.001 so that the test converges in a short horizon
+  std::vector<FormationError<double>> e(4);
+  for (auto& s : e) {
+    s.position = Vec3<double>(n(rng), n(rng), n(rng));
+    s.velocity = Vec3<double>(n(rng), n(rng), n(rng));
+  }
+  const auto energy = [&] {  // Eq. 38 with U = 0
+    MatrixX<double> X(4, 3), Vv(4, 3);
+    for (int i = 0; i < 4; ++i) {
+      X.row(i) = e[i].position.transpose();
+      Vv.row(i) = e[i].velocity.transpose();
+    }
+    return 0.5 * (Vv.transpose() * Vv).trace() + 0.5 * g.gamma1 * (X.transpose() * L * X).trace();
+  };
+  const auto spread = [&] {
+    double worst = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        worst = std::max({worst, (e[i].position - e[j].position).norm(),
+                          (e[i].velocity - e[j].velocity).norm()});
+    return worst;
+  };
+  const double dt = 1e-3;
+  const double spread0 = spread();
+  double v_prev = energy();
+  // Eq. 38 counts the kinetic energy of the common mode too; with the centre of mass moving at a
+  // constant velocity, V converges to that constant instead of 0, and it never increases. The
+  // explicit integration adds O(dt^2) per step; allow that much.
+  double worst_rise = 0;
+  for (int k = 0; k < 200000; ++k) {
+    std::vector<Vec3<double>> u(4, Vec3<double>::Zero());
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) u[i] += consensus_term(e[i], e[j], A(i, j), g);
+    for (int i = 0; i < 4; ++i) {
+      e[i].velocity += dt * u[i];
+      e[i].position += dt * e[i].velocity;
+    }
+    const double v = energy();
+    worst_rise = std::max(worst_rise, v - v_prev);
+    v_prev = v;
+  }
+  CHECK(worst_rise < 1e-6 * v_prev + 1e-9);
+  CHECK(spread() < 1e-3 * spread0);
+}
