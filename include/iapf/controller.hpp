@@ -1,0 +1,404 @@
+// The per-UAV control law: the paper's Eq. (27) (algorithm A4) and the baselines it is compared
+// with in §5.2 (A1 traditional APF, A2 IAPF alone, A3 the algorithm of its ref. [27]).
+//
+// Distributed by construction: a Controller holds only what one UAV is configured with (its target,
+// formation offset, expected velocity and its row of the adjacency matrix) and its step() sees only
+// what that UAV has on board: its own state, the messages its graph neighbours sent, the UAVs it
+// senses and the obstacles it senses. Configuration is validated once, in the constructor; step()
+// is noexcept, allocates nothing and returns a finite, bounded acceleration for every input.
+#pragma once
+
+#include "iapf/consensus.hpp"
+#include "iapf/fields/attractive.hpp"
+#include "iapf/fields/classic_apf.hpp"
+#include "iapf/fields/inter_uav.hpp"
+#include "iapf/fields/repulsive.hpp"
+#include "iapf/obstacles.hpp"
+#include "iapf/types.hpp"
+#include "iapf/validation.hpp"
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace iapf {
+
+/// The four algorithms of §5.2.
+enum class Algorithm {
+  classic_apf,     ///< A1: Eq. 6-10, no inter-UAV field, no consensus
+  iapf,            ///< A2: the IAPF alone, Eq. 11-24 (u = gamma3 F_usi)
+  ref27,           ///< A3: IAPF + consensus, inter-UAV field without communication weights
+                   ///<     (a_ij -> 1) and repulsion without the obstacle speed (Eq. 18, 2nd line)
+  iapf_consensus,  ///< A4: Eq. 27, the proposed algorithm
+};
+
+inline const char* to_string(Algorithm a) noexcept {
+  switch (a) {
+    case Algorithm::classic_apf: return "A1";
+    case Algorithm::iapf: return "A2";
+    case Algorithm::ref27: return "A3";
+    case Algorithm::iapf_consensus: return "A4";
+  }
+  return "?";
+}
+
+inline const char* describe(Algorithm a) noexcept {
+  switch (a) {
+    case Algorithm::classic_apf: return "traditional APF (Eq. 6-10)";
+    case Algorithm::iapf: return "IAPF alone (Eq. 11-24)";
+    case Algorithm::ref27: return "IAPF + consensus as ref. [27] (unweighted, no v_o)";
+    case Algorithm::iapf_consensus: return "IAPF + consensus (Eq. 27)";
+  }
+  return "?";
+}
+
+/// Accepts "A1".."A4" and the names classic_apf, iapf, ref27, iapf_consensus.
+inline bool parse_algorithm(const std::string& s, Algorithm& out) noexcept {
+  const std::pair<const char*, Algorithm> names[] = {
+      {"A1", Algorithm::classic_apf}, {"classic_apf", Algorithm::classic_apf},
+      {"A2", Algorithm::iapf},        {"iapf", Algorithm::iapf},
+      {"A3", Algorithm::ref27},       {"ref27", Algorithm::ref27},
+      {"A4", Algorithm::iapf_consensus}, {"iapf_consensus", Algorithm::iapf_consensus}};
+  for (const auto& [name, a] : names)
+    if (s == name) {
+      out = a;
+      return true;
+    }
+  return false;
+}
+
+/// Which point of an obstacle is x_op in Eq. 16-19.
+enum class SurfacePointRule {
+  closest_point,  ///< the closest surface point (what FCL computes; Eq. 17 is then an exact gradient)
+  centre_line     ///< the paper's text: where the segment UAV -> geometric centre meets the surface
+};
+
+/// How obstacle distances are computed. Both are exact; see obstacles.hpp.
+enum class DistanceBackend { closed_form, fcl };
+
+/// Parameters shared by every UAV of a formation. Lengths in metres, times in seconds. Defaults
+/// read the paper literally where it gives a value (§5.1) and are marked "choice" where it does not.
+template <class S>
+struct ControllerParams {
+  Algorithm algorithm = Algorithm::iapf_consensus;
+  ConsensusGains<S> gains;           ///< gamma_1, gamma_2, gamma_3 of Eq. 25-27
+  AttractiveParams<S> attractive;    ///< Eq. 12-15 [m]
+  RepulsiveParams<S> repulsive;      ///< Eq. 16-20 [m]
+  InterUavParams<S> inter_uav;       ///< Eq. 21-24 [m]
+  ClassicApfParams<S> classic;       ///< Eq. 6-9 for A1 [m]
+  FieldScales<S> scales;             ///< length/velocity units, exponent and force caps
+  SurfacePointRule surface_point = SurfacePointRule::closest_point;
+  DistanceBackend distance_backend = DistanceBackend::closed_form;
+  /// Weight of Eq. 22's repulsive branch for a sensed UAV j with a_ij = 0 (in N_bar_i(t) but not in
+  /// N_i). Literal reading: 0, so such pairs (UAVs 2 and 3 of the diamond) never repel.
+  S unlinked_weight = S(0);
+  /// Reference distance replacing d_uij in that branch [m]; repulsion acts below it (choice).
+  S unlinked_distance = S(10);
+  /// k_v [1/s]: optional absolute damping -k_v (v - v'). Not in Eq. 27 (literal: 0). Eq. 27 damps
+  /// only velocity differences, so without it a formation oscillates about its targets.
+  S velocity_damping = S(0);
+  /// [m/s^2] magnitude limit of the output u. The paper has none; a finite cap keeps the output
+  /// bounded, and +infinity regions push with exactly this magnitude.
+  S max_acceleration = S(1e6);
+  /// [s] messages older than this are ignored (treated as lost). Assumption 2: no delay, so .inf.
+  S message_timeout = std::numeric_limits<S>::infinity();
+};
+
+/// One communication link of UAV i: a_ij > 0 and the expected distance d_uij.
+template <class S>
+struct Link {
+  int neighbour = -1;       ///< id of UAV j
+  S weight = S(0);          ///< a_ij > 0
+  S expected_distance = S(0);  ///< d_uij [m]
+};
+
+/// What one UAV is configured with.
+template <class S>
+struct UavSetup {
+  int id = 0;
+  Vec3<S> target = Vec3<S>::Zero();             ///< x_t [m]
+  Vec3<S> formation_offset = Vec3<S>::Zero();   ///< x'_ui of Eq. 26, 43 [m]
+  Vec3<S> expected_velocity = Vec3<S>::Zero();  ///< v'_ui of Eq. 26 [m/s]
+  std::vector<Link<S>> links;                   ///< its row of A (Eq. 42), non-zero entries only
+};
+
+/// The state UAV j broadcast, time-stamped so that delay and loss can be modelled.
+template <class S>
+struct NeighbourMessage {
+  int sender = -1;
+  S stamp = S(0);                               ///< time the state was measured [s]
+  AgentState<S> state;
+  Vec3<S> formation_offset = Vec3<S>::Zero();   ///< x'_uj
+  Vec3<S> expected_velocity = Vec3<S>::Zero();  ///< v'_uj
+};
+
+/// Another UAV as sensed on board (N_bar_i(t) of Eq. 27). `id` is -1 when not identified.
+template <class S>
+struct SensedUav {
+  int id = -1;
+  Vec3<S> position = Vec3<S>::Zero();
+};
+
+template <class S>
+struct ControlInput {
+  S time = S(0);
+  AgentState<S> self;
+  Span<const NeighbourMessage<S>> messages;
+  Span<const SensedUav<S>> sensed_uavs;
+  Span<const Obstacle<S>> obstacles;
+};
+
+/// The control input and its parts, for logging. Fields are in m/s^2 after gamma_3.
+template <class S>
+struct ControlOutput {
+  Vec3<S> acceleration = Vec3<S>::Zero();  ///< u_ui of Eq. 27, saturated
+  Vec3<S> consensus = Vec3<S>::Zero();     ///< u_ci of Eq. 25
+  Vec3<S> attractive = Vec3<S>::Zero();    ///< gamma_3 F_uti
+  Vec3<S> repulsive = Vec3<S>::Zero();     ///< gamma_3 sum_o F_uopi (finite terms)
+  Vec3<S> inter_uav = Vec3<S>::Zero();     ///< gamma_3 sum_j F_uij (finite terms)
+  bool barrier = false;   ///< a +infinity region (inside d_omin, or d_umin if enabled) was entered
+  bool invalid_state = false;  ///< own state not finite: the command is zero
+  unsigned messages_used = 0;
+  unsigned messages_ignored = 0;  ///< stale, from unknown senders, or not finite
+};
+
+template <class S>
+class Controller {
+ public:
+  /// Validates and keeps a copy of the configuration. Throws std::invalid_argument listing every
+  /// problem (compiled with exceptions); without exceptions check ok() instead.
+  Controller(const ControllerParams<S>& params, UavSetup<S> setup)
+      : params_(params), setup_(std::move(setup)) {
+    issues_ = validate(params_, setup_);
+    if (!issues_.empty()) {
+#if defined(__cpp_exceptions)
+      std::string what = "invalid controller configuration:";
+      for (const auto& i : issues_) what += "\n  " + i.path + ": " + i.message;
+      throw std::invalid_argument(what);
+#endif
+    }
+    precompute();
+  }
+
+  bool ok() const noexcept { return issues_.empty(); }
+  const ConfigIssues& issues() const noexcept { return issues_; }
+  const ControllerParams<S>& params() const noexcept { return params_; }
+  const UavSetup<S>& setup() const noexcept { return setup_; }
+
+  /// Every problem in the configuration, each naming its key path.
+  static ConfigIssues validate(const ControllerParams<S>& p, const UavSetup<S>& u,
+                               const std::string& prefix = "controller",
+                               const std::string& uav_prefix = "uav") {
+    ConfigIssues out;
+    detail::IssueCollector c(out);
+    const std::string P = prefix + ".";
+    c.positive(P + "gains.gamma1", p.gains.gamma1);
+    c.positive(P + "gains.gamma2", p.gains.gamma2);
+    c.positive(P + "gains.gamma3", p.gains.gamma3);
+    c.positive(P + "attractive.switch_distance", p.attractive.switch_distance);
+    c.positive(P + "repulsive.d_min", p.repulsive.d_min);
+    c.positive(P + "repulsive.d_max", p.repulsive.d_max);
+    if (p.repulsive.d_min > 0 && p.repulsive.d_max > 0 && !(p.repulsive.d_min < p.repulsive.d_max))
+      c.add(P + "repulsive.d_max", "must be greater than repulsive.d_min (" +
+                                       detail::format_value(p.repulsive.d_min) + "), got " +
+                                       detail::format_value(p.repulsive.d_max));
+    c.open_interval(P + "repulsive.q", p.repulsive.q, S(0), S(1));
+    c.positive(P + "inter_uav.d_min", p.inter_uav.d_min);
+    c.positive(P + "inter_uav.d_max", p.inter_uav.d_max);
+    if (p.inter_uav.d_min > 0 && p.inter_uav.d_max > 0 && !(p.inter_uav.d_min < p.inter_uav.d_max))
+      c.add(P + "inter_uav.d_max", "must be greater than inter_uav.d_min (" +
+                                       detail::format_value(p.inter_uav.d_min) + "), got " +
+                                       detail::format_value(p.inter_uav.d_max));
+    c.positive(P + "classic.attractive_gain", p.classic.attractive_gain);
+    c.positive(P + "classic.repulsive_gain", p.classic.repulsive_gain);
+    c.positive(P + "classic.influence_distance", p.classic.influence_distance);
+    c.positive(P + "scales.length_unit", p.scales.length_unit);
+    c.positive(P + "scales.velocity_unit", p.scales.velocity_unit);
+    // e^cap times a force must stay finite in float (max ~3.4e38 ~ e^88).
+    if (!(p.scales.exponent_cap > S(0) && p.scales.exponent_cap <= S(60)))
+      c.add(P + "scales.exponent_cap",
+            "must be in (0, 60], got " + detail::format_value(p.scales.exponent_cap));
+    c.positive(P + "scales.force_limit", p.scales.force_limit);
+    c.non_negative(P + "unlinked_weight", p.unlinked_weight);
+    c.positive(P + "unlinked_distance", p.unlinked_distance);
+    c.non_negative(P + "velocity_damping", p.velocity_damping);
+    c.positive(P + "max_acceleration", p.max_acceleration);
+    c.positive_or_infinite(P + "message_timeout", p.message_timeout);
+
+    const std::string U = uav_prefix + ".";
+    c.finite_vector(U + "target", u.target);
+    c.finite_vector(U + "formation_offset", u.formation_offset);
+    c.finite_vector(U + "expected_velocity", u.expected_velocity);
+    for (std::size_t k = 0; k < u.links.size(); ++k) {
+      const auto& l = u.links[k];
+      const std::string L = U + "links[" + std::to_string(k) + "].";
+      if (l.neighbour == u.id) c.add(L + "neighbour", "a UAV cannot link to itself (a_ii = 0)");
+      if (l.neighbour < 0) c.add(L + "neighbour", "must be a UAV id >= 0");
+      for (std::size_t m = 0; m < k; ++m)
+        if (u.links[m].neighbour == l.neighbour)
+          c.add(L + "neighbour", "duplicate link to UAV " + std::to_string(l.neighbour));
+      c.positive(L + "weight", l.weight);
+      c.positive(L + "expected_distance", l.expected_distance);
+    }
+    return out;
+  }
+
+  /// Eq. (27) for A4, and the baselines; total and allocation-free.
+  ControlOutput<S> step(const ControlInput<S>& in) const noexcept {
+    ControlOutput<S> out;
+    if (!ok()) return out;  // unreachable with exceptions; a zero command otherwise
+    const Algorithm alg = params_.algorithm;
+    const S inv_l = S(1) / params_.scales.length_unit;
+    if (!in.self.position.allFinite() || !in.self.velocity.allFinite()) {
+      out.invalid_state = true;  // nothing sensible to act on: a zero command
+      return out;
+    }
+    const AgentState<S>& self = in.self;
+    const Vec3<S> xs = self.position * inv_l;
+    const Vec3<S> ts = setup_.target * inv_l;
+    const FieldScales<S>& sc = params_.scales;
+    const S gamma3 = params_.gains.gamma3;
+
+    Vec3<S> barrier_push = Vec3<S>::Zero();
+    bool barrier = false;
+    const auto add = [&](const FieldForce<S>& f, Vec3<S>& sum) {
+      if (f.barrier) {
+        barrier = true;
+        barrier_push += f.force;
+      } else {
+        sum += f.force;
+      }
+    };
+
+    // Attractive field: Eq. 7 (A1) or Eq. 13 (A2-A4).
+    Vec3<S> f_att = alg == Algorithm::classic_apf
+                        ? classic_attractive_force(xs, ts, classic_, sc).force
+                        : attractive_force(xs, ts, attractive_, sc).force;
+
+    // Repulsive fields: Eq. 9 (A1) or Eq. 17 (A2-A4), summed over o = 1..m (Eq. 27).
+    Vec3<S> f_rep = Vec3<S>::Zero();
+    const S reach = alg == Algorithm::classic_apf ? params_.classic.influence_distance
+                                                  : params_.repulsive.d_max;
+    for (const Obstacle<S>& o : in.obstacles) {
+      if (!valid_obstacle(o)) continue;
+      const SurfacePoint<S> sp = surface_point(o, self.position);
+      if (!(sp.signed_distance <= reach)) continue;  // out of range (or NaN): no force
+      if (alg == Algorithm::classic_apf) {
+        add(classic_repulsive_force(sp.signed_distance * inv_l, sp.normal, classic_, sc), f_rep);
+      } else {
+        ObstacleView<S> view;
+        view.surface_point = sp.point * inv_l;
+        view.normal = sp.normal;
+        view.distance = sp.signed_distance * inv_l;
+        view.centre = o.geometric_centre() * inv_l;
+        view.speed = o.speed() / params_.scales.velocity_unit;
+        add(repulsive_force(xs, ts, view, repulsive_, sc), f_rep);
+      }
+    }
+
+    // Inter-UAV field over the sensed set N_bar_i(t), weighted by a_ij (Eq. 21-24, 27).
+    Vec3<S> f_uav = Vec3<S>::Zero();
+    if (alg != Algorithm::classic_apf) {
+      for (const SensedUav<S>& s : in.sensed_uavs) {
+        if (s.id == setup_.id || !s.position.allFinite()) continue;
+        const Link<S>* link = find_link(s.id);
+        const Vec3<S> xj = s.position * inv_l;
+        if (link) {
+          const S w = alg == Algorithm::ref27 ? S(1) : link->weight;
+          add(inter_uav_force(xs, xj, w, link->expected_distance * inv_l, inter_uav_, sc), f_uav);
+        } else {
+          // Not a communication neighbour: only the repulsive branch, with its own weight and
+          // reference distance (there is no expected distance to attract to).
+          const S d_ref = params_.unlinked_distance * inv_l;
+          if ((xs - xj).norm() >= d_ref && (xs - xj).norm() >= inter_uav_.d_min) continue;
+          add(inter_uav_force(xs, xj, params_.unlinked_weight, d_ref, inter_uav_, sc), f_uav);
+        }
+      }
+    }
+
+    // Improved consensus protocol, Eq. 25-26 (A3, A4).
+    Vec3<S> u_c = Vec3<S>::Zero();
+    const FormationError<S> own =
+        formation_error(self, setup_.formation_offset, setup_.expected_velocity);
+    const bool use_consensus = alg == Algorithm::ref27 || alg == Algorithm::iapf_consensus;
+    for (const NeighbourMessage<S>& m : in.messages) {
+      const Link<S>* link = find_link(m.sender);
+      const bool fresh = in.time - m.stamp <= params_.message_timeout;
+      if (!link || !fresh || !message_finite(m)) {
+        ++out.messages_ignored;
+        continue;
+      }
+      ++out.messages_used;
+      if (use_consensus)
+        u_c += consensus_term(own, formation_error(m.state, m.formation_offset, m.expected_velocity),
+                              link->weight, params_.gains);
+    }
+
+    // Eq. 27: u = u_c + gamma_3 (F_ut + sum F_uop + sum F_uij), plus the optional damping.
+    out.consensus = u_c;
+    out.attractive = gamma3 * f_att;
+    out.repulsive = gamma3 * f_rep;
+    out.inter_uav = gamma3 * f_uav;
+    Vec3<S> u = u_c + out.attractive + out.repulsive + out.inter_uav -
+                params_.velocity_damping * own.velocity;
+    out.barrier = barrier;
+    // +infinity dominates every finite term: inside a forbidden region only the barrier acts.
+    if (barrier) {
+      const Vec3<S> dir = detail::unit_or_zero(barrier_push);
+      if (!dir.isZero()) u = params_.max_acceleration * dir;
+    }
+    out.acceleration = detail::saturate(u, params_.max_acceleration);
+    return out;
+  }
+
+ private:
+  void precompute() {
+    // Kernel parameters in the field's length unit (FieldScales::length_unit).
+    const S l = params_.scales.length_unit;
+    attractive_ = params_.attractive;
+    attractive_.switch_distance /= l;
+    repulsive_ = params_.repulsive;
+    repulsive_.d_min /= l;
+    repulsive_.d_max /= l;
+    if (params_.algorithm == Algorithm::ref27) repulsive_.use_obstacle_speed = false;
+    inter_uav_ = params_.inter_uav;
+    inter_uav_.d_min /= l;
+    inter_uav_.d_max /= l;
+    classic_ = params_.classic;
+    classic_.influence_distance /= l;
+  }
+
+  const Link<S>* find_link(int id) const noexcept {
+    for (const Link<S>& l : setup_.links)
+      if (l.neighbour == id) return &l;
+    return nullptr;
+  }
+
+  SurfacePoint<S> surface_point(const Obstacle<S>& o, const Vec3<S>& x) const noexcept {
+    if (params_.surface_point == SurfacePointRule::centre_line)
+      return centre_line_surface_point(o, x);
+    return params_.distance_backend == DistanceBackend::fcl ? closest_surface_point_fcl(o, x)
+                                                            : closest_surface_point(o, x);
+  }
+
+  /// A sensed obstacle that is not a valid shape (non-finite, non-positive size) is ignored.
+  static bool valid_obstacle(const Obstacle<S>& o) noexcept { return iapf::validate(o) == nullptr; }
+
+  static bool message_finite(const NeighbourMessage<S>& m) noexcept {
+    return std::isfinite(m.stamp) && m.state.position.allFinite() &&
+           m.state.velocity.allFinite() && m.formation_offset.allFinite() &&
+           m.expected_velocity.allFinite();
+  }
+
+  ControllerParams<S> params_;
+  UavSetup<S> setup_;
+  ConfigIssues issues_;
+  AttractiveParams<S> attractive_;
+  RepulsiveParams<S> repulsive_;
+  InterUavParams<S> inter_uav_;
+  ClassicApfParams<S> classic_;
+};
+
+}  // namespace iapf

@@ -1,0 +1,128 @@
+#include "csv_writer.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+
+namespace iapf::cli {
+
+namespace {
+constexpr std::size_t kBufferSize = std::size_t(1) << 20;  // 1 MiB per file
+constexpr std::size_t kMaxNumber = 32;                     // "-1.23456789e-308" and a comma
+}  // namespace
+
+CsvFile::~CsvFile() { discard(); }
+
+bool CsvFile::open(const std::string& final_path) {
+  final_path_ = final_path;
+  temp_path_ = final_path + ".tmp";
+  file_ = std::fopen(temp_path_.c_str(), "wb");
+  if (!file_) {
+    fail("cannot create " + temp_path_);
+    return false;
+  }
+  buffer_.resize(kBufferSize);
+  return true;
+}
+
+void CsvFile::fail(const std::string& what) {
+  if (failed_) return;
+  failed_ = true;
+  error_ = what + ": " + std::strerror(errno);
+}
+
+void CsvFile::flush() {
+  if (used_ == 0) return;
+  if (file_ && !failed_) {
+    errno = 0;
+    if (std::fwrite(buffer_.data(), 1, used_, file_) != used_) fail("cannot write " + temp_path_);
+  }
+  used_ = 0;
+}
+
+void CsvFile::field(double v) {
+  reserve(kMaxNumber);
+  separator();
+  const auto r = std::to_chars(buffer_.data() + used_, buffer_.data() + used_ + kMaxNumber - 1, v,
+                               std::chars_format::general, 9);
+  used_ = static_cast<std::size_t>(r.ptr - buffer_.data());
+}
+
+void CsvFile::field(long long v) {
+  reserve(kMaxNumber);
+  separator();
+  const auto r = std::to_chars(buffer_.data() + used_, buffer_.data() + used_ + kMaxNumber - 1, v);
+  used_ = static_cast<std::size_t>(r.ptr - buffer_.data());
+}
+
+void CsvFile::field(std::string_view text) {
+  reserve(text.size() + 1);
+  separator();
+  if (text.size() >= buffer_.size()) {  // longer than the buffer: straight through
+    flush();
+    if (file_ && !failed_ && std::fwrite(text.data(), 1, text.size(), file_) != text.size())
+      fail("cannot write " + temp_path_);
+    return;
+  }
+  std::memcpy(buffer_.data() + used_, text.data(), text.size());
+  used_ += text.size();
+}
+
+void CsvFile::empty_field() {
+  reserve(1);
+  separator();
+}
+
+void CsvFile::end_row() {
+  reserve(1);
+  buffer_[used_++] = '\n';
+  row_start_ = true;
+  ++rows_;
+}
+
+void CsvFile::header(std::string_view names) {
+  field(names);
+  end_row();
+  --rows_;  // rows() counts data rows
+}
+
+bool CsvFile::commit() {
+  if (!file_) {
+    if (!failed_) fail("not open: " + temp_path_);
+    discard();
+    return false;
+  }
+  flush();
+  errno = 0;
+  if (std::fflush(file_) != 0) fail("cannot write " + temp_path_);
+  errno = 0;
+  if (std::fclose(file_) != 0) fail("cannot close " + temp_path_);
+  file_ = nullptr;
+  if (!failed_) {
+    errno = 0;
+    if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0)
+      fail("cannot rename " + temp_path_ + " to " + final_path_);
+    else
+      committed_ = true;
+  }
+  if (failed_) {
+    discard();
+    return false;
+  }
+  return true;
+}
+
+std::string CsvFile::discard() {
+  if (file_) {
+    std::fclose(file_);
+    file_ = nullptr;
+  }
+  used_ = 0;
+  if (committed_ || temp_path_.empty()) return "";
+  const std::string removed = temp_path_;
+  const bool existed = std::remove(temp_path_.c_str()) == 0;
+  temp_path_.clear();
+  return existed ? removed : "";
+}
+
+}  // namespace iapf::cli

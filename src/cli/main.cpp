@@ -1,0 +1,350 @@
+// iapf_sim: YAML scenario in, CSV trajectories out, summary on stdout.
+//
+// Data flows one way: YAML -> iapf::Scenario (scenario_yaml) -> iapf::Simulator -> recorded
+// states (recorder, csv_writer) -> summary. This file holds the command line and the
+// orchestration; it computes no physics.
+//
+// Exit status: 0 run completed; 1 runtime failure (output cannot be written, internal error);
+// 2 bad command line or invalid scenario; 3 --check failed; 128 + signal when interrupted
+// (130 for SIGINT, 143 for SIGTERM).
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <iapf/simulator.hpp>
+#include <iapf/version.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "progress.hpp"
+#include "recorder.hpp"
+#include "scenario_yaml.hpp"
+#include "suggest.hpp"
+#include "summary.hpp"
+
+namespace {
+
+using namespace iapf;
+using namespace iapf::cli;
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitCheckFailed = 3;
+
+constexpr const char* kUsage =
+    R"(Usage: iapf_sim SCENARIO.yaml [options]
+
+Simulates the multi-UAV formation described by SCENARIO.yaml, writes DIR/trajectories.csv and
+DIR/obstacles.csv, and prints a summary on stdout.
+
+Options:
+  --out DIR              output directory, created with its parents (default: out/<scenario name>)
+  --algorithm NAME       A1, A2, A3, A4 or classic_apf, iapf, ref27, iapf_consensus
+                         (overrides `algorithm`)
+  --duration S           maximum simulated time in s (overrides time.duration)
+  --dt S                 integration step in s (overrides time.dt)
+  --record-interval S    time between recorded rows in s, 0 = every step
+                         (overrides time.record_interval)
+  --set KEY.PATH=VALUE   override one key of the scenario, e.g.
+                         --set controller.scales.length_unit=10 or --set uavs[0].position=[0,0,10]
+                         (repeatable; applied before the options above)
+  --check                exit with status 3 unless every UAV arrived, the minimum separation is
+                         at least safety.uav_separation, no UAV touched an obstacle and every
+                         value stayed finite
+  --quiet                no progress line
+  --progress             show the progress line even when stderr is not a terminal
+  -h, --help             show this help and exit
+  --version              show the version and exit
+Options take their value as the next argument or after '=' (--dt=0.01).
+
+Exit status:
+  0    the run completed (a UAV that did not arrive is a result, not an error)
+  1    runtime failure, e.g. the output directory cannot be written
+  2    bad command line or invalid scenario; every problem is listed as
+       FILE:LINE:COL: error: KEY.PATH: what was expected
+  3    --check failed
+  130  interrupted by SIGINT (143: SIGTERM); no output files are left behind
+)";
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;  // a second Ctrl-C kills at once
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct Options {
+  std::string scenario;
+  std::optional<std::string> out;
+  std::vector<Override>
+      overrides;  ///< --set, then --algorithm, --duration, --dt, --record-interval
+  bool quiet = false;
+  bool progress = false;
+  bool check = false;
+};
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "iapf_sim: error: %s\nTry 'iapf_sim --help'.\n", message.c_str());
+  return kExitBadInput;
+}
+
+bool is_number(const std::string& s) {
+  double v = 0;
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (b != e && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, v);
+  return b != e && r.ec == std::errc() && r.ptr == e && std::isfinite(v);
+}
+
+/// Parses argv. Returns -1 to go on, else the exit status (help, version, usage error).
+int parse_args(int argc, char** argv, Options& opt) {
+  const std::vector<std::string> value_flags = {"--out", "--algorithm",       "--duration",
+                                                "--dt",  "--record-interval", "--set"};
+  const std::vector<std::string> bool_flags = {"--quiet", "--progress", "--check", "--help",
+                                               "--version"};
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (const std::string& a : args) {  // --help and --version win over everything else
+    if (a == "--") break;
+    if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return kExitOk;
+    }
+    if (a == "--version") {
+      std::printf("iapf_sim %s\n", IAPF_VERSION_STRING);
+      return kExitOk;
+    }
+  }
+  std::vector<std::string> positional;
+  std::vector<Override> specific;  // applied after every --set
+  bool only_positional = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (only_positional || a.size() < 2 || a[0] != '-') {
+      positional.push_back(a);
+      continue;
+    }
+    if (a == "--") {
+      only_positional = true;
+      continue;
+    }
+    std::string name = a;
+    std::optional<std::string> value;
+    const std::size_t eq = a.find('=');
+    if (a.rfind("--", 0) == 0 && eq != std::string::npos) {
+      name = a.substr(0, eq);
+      value = a.substr(eq + 1);
+    }
+    const bool takes_value =
+        std::find(value_flags.begin(), value_flags.end(), name) != value_flags.end();
+    const bool is_bool = std::find(bool_flags.begin(), bool_flags.end(), name) != bool_flags.end();
+    if (!takes_value && !is_bool) {
+      std::vector<std::string> all = value_flags;
+      all.insert(all.end(), bool_flags.begin(), bool_flags.end());
+      const std::string near = closest_match(name, all);
+      return usage_error("unknown option '" + name + "'" +
+                         (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+    }
+    if (is_bool) {
+      if (value) return usage_error(name + " takes no value, got '" + *value + "'");
+      if (name == "--quiet") opt.quiet = true;
+      if (name == "--progress") opt.progress = true;
+      if (name == "--check") opt.check = true;
+      continue;
+    }
+    if (!value) {
+      if (i + 1 >= args.size()) return usage_error(name + ": expected a value after it");
+      value = args[++i];
+    }
+    const std::string& v = *value;
+    if (name == "--out") {
+      if (v.empty()) return usage_error("--out: expected a directory, got an empty string");
+      opt.out = v;
+    } else if (name == "--set") {
+      Override o;
+      std::string err;
+      if (!parse_override(v, o, err)) return usage_error("--set: " + err);
+      opt.overrides.push_back(o);
+    } else if (name == "--algorithm") {
+      Algorithm a{};
+      if (!parse_algorithm(v, a)) {
+        const std::vector<std::string> names = {"A1",          "A2",   "A3",    "A4",
+                                                "classic_apf", "iapf", "ref27", "iapf_consensus"};
+        const std::string near = closest_match(v, names);
+        return usage_error("--algorithm: expected " + join_alternatives(names) + ", got '" + v +
+                           "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      }
+      specific.push_back({"algorithm", v, "--algorithm " + v, false});
+    } else {  // --duration, --dt, --record-interval: seconds
+      if (!is_number(v))
+        return usage_error(name + ": expected a number of seconds, got '" + v + "'");
+      const std::string key = name == "--duration" ? "time.duration"
+                              : name == "--dt"     ? "time.dt"
+                                                   : "time.record_interval";
+      specific.push_back({key, v, name + " " + v, true});
+    }
+  }
+  if (positional.empty()) return usage_error("no scenario file given");
+  if (positional.size() > 1)
+    return usage_error("expected one scenario file, got " + std::to_string(positional.size()) +
+                       " arguments: '" + positional[0] + "', '" + positional[1] + "'" +
+                       (positional.size() > 2 ? ", ..." : ""));
+  if (opt.quiet && opt.progress) return usage_error("--quiet and --progress exclude each other");
+  opt.scenario = positional[0];
+  opt.overrides.insert(opt.overrides.end(), specific.begin(), specific.end());
+  return -1;
+}
+
+/// The scenario name as one safe path component for the default output directory.
+std::string directory_name(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_' || c == '.';
+    s += ok ? c : '_';
+  }
+  if (s.empty() || s == "." || s == "..") s = "scenario";
+  return s;
+}
+
+/// Steps between recorded rows: round(record_interval / dt), at least 1 (0: every step).
+std::size_t record_every(const Scenario<double>& sc) {
+  if (!(sc.record_interval > 0)) return 1;
+  const double ratio = sc.record_interval / sc.dt;
+  if (ratio >= 1e15) return static_cast<std::size_t>(1e15);  // effectively: first and last only
+  const double r = std::max(1.0, std::round(ratio));
+  if (std::abs(r * sc.dt - sc.record_interval) > 1e-9 * sc.record_interval)
+    std::fprintf(stderr,
+                 "iapf_sim: note: time.record_interval %g s is not a multiple of time.dt %g s; "
+                 "recording every %.0f step%s (%g s)\n",
+                 sc.record_interval, sc.dt, r, r == 1 ? "" : "s", r * sc.dt);
+  return static_cast<std::size_t>(r);
+}
+
+void report_removed(const std::vector<std::string>& removed) {
+  for (const std::string& p : removed) std::fprintf(stderr, "iapf_sim: removed %s\n", p.c_str());
+}
+
+int run(int argc, char** argv) {
+  Options opt;
+  if (const int status = parse_args(argc, argv, opt); status >= 0) return status;
+
+  // 1. YAML -> Scenario, validated; every problem at once.
+  LoadResult loaded = load_scenario(opt.scenario, opt.overrides);
+  if (!loaded.errors.empty()) {
+    for (const Diagnostic& d : loaded.errors) std::fprintf(stderr, "%s\n", format(d).c_str());
+    const std::size_t n = loaded.errors.size();
+    std::fprintf(stderr, "iapf_sim: %zu error%s in %s; nothing was simulated\n", n,
+                 n == 1 ? "" : "s", opt.scenario.c_str());
+    return kExitBadInput;
+  }
+
+  // 2. Scenario -> Simulator (validates again; cannot fail after load_scenario, but say so).
+  std::optional<Simulator<double>> sim;
+  try {
+    sim.emplace(std::move(loaded.scenario));
+  } catch (const ScenarioError& e) {
+    for (const ConfigIssue& i : e.issues())
+      std::fprintf(stderr, "%s: error: %s: %s\n", opt.scenario.c_str(), i.path.c_str(),
+                   i.message.c_str());
+    return kExitBadInput;
+  }
+  const Scenario<double>& sc = sim->scenario();
+
+  // 3. Output directory and temporaries, before any simulation work.
+  const std::string dir = opt.out ? *opt.out : "out/" + directory_name(sc.name);
+  {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir)) {
+      std::fprintf(stderr, "iapf_sim: error: cannot create the output directory %s: %s\n",
+                   dir.c_str(), ec ? ec.message().c_str() : "a file of that name exists");
+      return kExitRuntime;
+    }
+  }
+  Recorder recorder;
+  if (!recorder.open(dir)) {
+    std::fprintf(stderr, "iapf_sim: error: %s\n", recorder.error().c_str());
+    report_removed(recorder.discard());
+    return kExitRuntime;
+  }
+
+  // 4. Simulate, recording at t = 0, every `every` steps, and at the final step.
+  install_signal_handlers();
+  const std::size_t every = record_every(sc);
+  if (sc.duration / sc.dt > 1e9)
+    std::fprintf(stderr,
+                 "iapf_sim: note: up to %.3g steps (time.duration / time.dt); Ctrl-C stops the "
+                 "run cleanly\n",
+                 sc.duration / sc.dt);
+  Progress progress(!opt.quiet && (opt.progress || Progress::stderr_is_terminal()), sc.duration);
+  const auto wall_start = std::chrono::steady_clock::now();
+  recorder.record(*sim);
+  std::size_t since_record = 0;
+  while (!sim->finished() && !g_signal && !recorder.failed()) {
+    sim->step();
+    if (++since_record >= every) {
+      recorder.record(*sim);
+      since_record = 0;
+    }
+    progress.update(sim->time(), sim->step_count());
+  }
+  if (since_record > 0 && !g_signal) recorder.record(*sim);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  progress.clear();
+
+  if (g_signal) {
+    const int sig = g_signal;
+    std::fprintf(stderr, "iapf_sim: interrupted (%s) at t = %g s; no output written\n",
+                 sig == SIGINT ? "SIGINT" : "SIGTERM", sim->time());
+    report_removed(recorder.discard());
+    return 128 + sig;
+  }
+  if (!recorder.commit()) {
+    std::fprintf(stderr, "iapf_sim: error: %s; no output written\n", recorder.error().c_str());
+    report_removed(recorder.discard());
+    return kExitRuntime;
+  }
+
+  // 5. Summary.
+  RunReport report;
+  report.scenario_file = opt.scenario;
+  report.wall_seconds = wall;
+  const auto rows = [](unsigned long long n) {
+    return " (" + std::to_string(n) + (n == 1 ? " row)" : " rows)");
+  };
+  report.outputs.push_back(recorder.trajectories().final_path() +
+                           rows(recorder.trajectories().rows()));
+  report.outputs.push_back(recorder.obstacles().final_path() + rows(recorder.obstacles().rows()));
+  print_summary(stdout, *sim, report, opt.check);
+  std::fflush(stdout);
+  if (opt.check && !check_failures(*sim).empty()) return kExitCheckFailed;
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "iapf_sim: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "iapf_sim: internal error\n");
+  }
+  return kExitRuntime;
+}

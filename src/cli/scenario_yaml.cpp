@@ -1,0 +1,419 @@
+// YAML -> iapf::Scenario<double>: the schema. See scenario_yaml.hpp for the contract; the generic
+// reading (typed values, locations, overrides) is yaml_reader.{hpp,cpp}.
+#include "scenario_yaml.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <utility>
+
+#include "yaml_reader.hpp"
+
+namespace iapf::cli {
+
+namespace {
+
+using MatrixXd = MatrixX<double>;
+
+class ScenarioConverter {
+ public:
+  ScenarioConverter(const std::string& file, const std::vector<Override>& overrides)
+      : r_(file, overrides) {}
+
+  LoadResult run() {
+    LoadResult result;
+    try {
+      YAML::Node root;
+      if (r_.load(root)) {
+        convert(root);
+        if (root_ok_) validate_with_library();
+      }
+    } catch (const YAML::Exception& e) {
+      r_.add({r_.mark_location(e.mark), "", "YAML: " + e.msg});
+    }
+    std::vector<Diagnostic>& errors = r_.errors();
+    std::stable_sort(errors.begin(), errors.end(), [](const Diagnostic& a, const Diagnostic& b) {
+      return std::make_pair(a.where.line, a.where.column) <
+             std::make_pair(b.where.line, b.where.column);
+    });
+    result.errors = std::move(errors);
+    result.scenario = std::move(sc_);
+    return result;
+  }
+
+ private:
+  using Map = YamlReader::Map;
+
+  /// An n x n matrix as a list of n lists of n numbers; n < 0: any rectangular shape.
+  bool read_matrix(const YAML::Node& node, const std::string& path, long n, MatrixXd& out) {
+    const std::string shape =
+        n >= 0 ? std::to_string(n) + " x " + std::to_string(n) + " (one row and column per UAV)"
+               : "n x n";
+    if (!node.IsSequence()) {
+      r_.fail(path, "expected a list of lists of numbers, " + shape + ", got " + describe(node));
+      return false;
+    }
+    const long rows = static_cast<long>(node.size());
+    if (n >= 0 && rows != n) {
+      r_.fail(path, "expected " + std::to_string(n) + (n == 1 ? " row" : " rows") + " (uavs has " +
+                        std::to_string(n) + (n == 1 ? " UAV" : " UAVs") + "), got " +
+                        std::to_string(rows));
+      return false;
+    }
+    const long cols =
+        n >= 0 ? n : (rows > 0 && node[0].IsSequence() ? static_cast<long>(node[0].size()) : 0);
+    MatrixXd m = MatrixXd::Zero(rows, cols);
+    bool ok = true;
+    for (long i = 0; i < rows; ++i) {
+      const YAML::Node row = node[static_cast<std::size_t>(i)];
+      const std::string rp = index_path(path, static_cast<std::size_t>(i));
+      r_.note(rp, row);
+      if (!row.IsSequence() || static_cast<long>(row.size()) != cols) {
+        r_.fail(rp, "expected a list of " + std::to_string(cols) + " numbers (one per UAV), got " +
+                        describe(row));
+        ok = false;
+        continue;
+      }
+      for (long j = 0; j < cols; ++j) {
+        const YAML::Node v = row[static_cast<std::size_t>(j)];
+        const std::string vp = index_path(rp, static_cast<std::size_t>(j));
+        r_.note(vp, v);
+        ok = r_.read_number(v, vp, m(i, j)) && ok;
+      }
+    }
+    if (ok) out = std::move(m);
+    return ok;
+  }
+
+  void convert(const YAML::Node& doc) {
+    static const std::vector<std::string> keys = {"name",      "algorithm", "time",    "stop",
+                                                  "safety",    "dynamics",  "sensing", "controller",
+                                                  "formation", "uavs",      "graph",   "obstacles"};
+    if (doc.IsDefined() && !doc.IsNull() && !doc.IsMap()) {
+      r_.fail("",
+              "a scenario file is a map of keys (name, time, uavs, graph, obstacles, ...), got " +
+                  describe(doc));
+      return;
+    }
+    const Map root = r_.open_map(doc, "", keys);
+    if (!root.ok) return;
+    root_ok_ = true;
+
+    if (r_.has(root, "name")) r_.read_string(r_.get(root, "name"), "name", sc_.name);
+    if (r_.has(root, "algorithm"))
+      r_.read_choice(r_.get(root, "algorithm"), "algorithm", algorithm_names(),
+                     sc_.controller.algorithm);
+
+    const Map time = r_.sub(root, "time", {"dt", "duration", "record_interval"});
+    r_.number(time, "dt", sc_.dt);
+    r_.number(time, "duration", sc_.duration);
+    r_.number(time, "record_interval", sc_.record_interval);
+
+    const Map stop = r_.sub(
+        root, "stop", {"when_all_arrived", "arrival_tolerance", "arrival_speed", "hold_time"});
+    r_.boolean(stop, "when_all_arrived", sc_.stop.when_all_arrived);
+    r_.number(stop, "arrival_tolerance", sc_.stop.arrival_tolerance);
+    r_.number(stop, "arrival_speed", sc_.stop.arrival_speed);
+    r_.number(stop, "hold_time", sc_.stop.hold_time);
+
+    r_.number(r_.sub(root, "safety", {"uav_separation"}), "uav_separation", sc_.safety_distance);
+    r_.number(r_.sub(root, "dynamics", {"max_speed"}), "max_speed", sc_.dynamics.max_speed);
+    r_.number(r_.sub(root, "sensing", {"uav_range"}), "uav_range", sc_.sensing_range);
+
+    convert_controller(root);
+
+    const Map formation = r_.sub(root, "formation", {"target"});
+    if (r_.has(formation, "target"))
+      formation_target_ =
+          r_.read_vec3(r_.get(formation, "target"), "formation.target", formation_centre_)
+              ? Given::ok
+              : Given::failed;
+
+    convert_uavs(root);
+    convert_graph(root);
+    convert_obstacles(root);
+  }
+
+  static std::vector<std::pair<std::string, Algorithm>> algorithm_names() {
+    std::vector<std::pair<std::string, Algorithm>> out;
+    for (const char* name :
+         {"A1", "A2", "A3", "A4", "classic_apf", "iapf", "ref27", "iapf_consensus"}) {
+      Algorithm a{};
+      if (parse_algorithm(name, a)) out.emplace_back(name, a);
+    }
+    return out;
+  }
+
+  void convert_controller(const Map& root) {
+    ControllerParams<double>& c = sc_.controller;
+    const Map m =
+        r_.sub(root, "controller",
+               {"gains", "attractive", "repulsive", "inter_uav", "classic", "scales", "unlinked",
+                "velocity_damping", "max_acceleration", "message_timeout", "distance_backend"});
+    const Map gains = r_.sub(m, "gains", {"gamma1", "gamma2", "gamma3"});
+    r_.number(gains, "gamma1", c.gains.gamma1);
+    r_.number(gains, "gamma2", c.gains.gamma2);
+    r_.number(gains, "gamma3", c.gains.gamma3);
+
+    r_.number(r_.sub(m, "attractive", {"switch_distance"}), "switch_distance",
+              c.attractive.switch_distance);
+
+    const Map rep = r_.sub(m, "repulsive", {"d_min", "d_max", "q", "x_op"});
+    r_.number(rep, "d_min", c.repulsive.d_min);
+    r_.number(rep, "d_max", c.repulsive.d_max);
+    r_.number(rep, "q", c.repulsive.q);
+    r_.choice<SurfacePointRule>(rep, "x_op",
+                                {{"closest_point", SurfacePointRule::closest_point},
+                                 {"centre_line", SurfacePointRule::centre_line}},
+                                c.surface_point);
+
+    const Map iu = r_.sub(m, "inter_uav", {"d_min", "d_max", "attraction", "inner_region"});
+    r_.number(iu, "d_min", c.inter_uav.d_min);
+    r_.number(iu, "d_max", c.inter_uav.d_max);
+    r_.choice<InterUavAttraction>(
+        iu, "attraction",
+        {{"literal", InterUavAttraction::literal}, {"deviation", InterUavAttraction::deviation}},
+        c.inter_uav.attraction);
+    r_.choice<InnerRegion>(iu, "inner_region",
+                           {{"zero", InnerRegion::zero}, {"barrier", InnerRegion::barrier}},
+                           c.inter_uav.inner_region);
+
+    const Map cl =
+        r_.sub(m, "classic", {"attractive_gain", "repulsive_gain", "influence_distance"});
+    r_.number(cl, "attractive_gain", c.classic.attractive_gain);
+    r_.number(cl, "repulsive_gain", c.classic.repulsive_gain);
+    r_.number(cl, "influence_distance", c.classic.influence_distance);
+
+    const Map sc =
+        r_.sub(m, "scales", {"length_unit", "velocity_unit", "exponent_cap", "force_limit"});
+    r_.number(sc, "length_unit", c.scales.length_unit);
+    r_.number(sc, "velocity_unit", c.scales.velocity_unit);
+    r_.number(sc, "exponent_cap", c.scales.exponent_cap);
+    r_.number(sc, "force_limit", c.scales.force_limit);
+
+    const Map ul = r_.sub(m, "unlinked", {"weight", "distance"});
+    r_.number(ul, "weight", c.unlinked_weight);
+    r_.number(ul, "distance", c.unlinked_distance);
+
+    r_.number(m, "velocity_damping", c.velocity_damping);
+    r_.number(m, "max_acceleration", c.max_acceleration);
+    r_.number(m, "message_timeout", c.message_timeout);
+    r_.choice<DistanceBackend>(
+        m, "distance_backend",
+        {{"closed_form", DistanceBackend::closed_form}, {"fcl", DistanceBackend::fcl}},
+        c.distance_backend);
+  }
+
+  void convert_uavs(const Map& root) {
+    if (!r_.has(root, "uavs")) {
+      r_.missing(root, "uavs", "the list of UAVs, each with position and target");
+      return;
+    }
+    const YAML::Node list = r_.get(root, "uavs");
+    if (list.IsNull()) return;  // "uavs:" with nothing: iapf::validate reports "needs at least one"
+    if (!list.IsSequence()) {
+      r_.fail("uavs", "expected a list of UAVs (each a map with position and target), got " +
+                          describe(list));
+      return;
+    }
+    uav_count_ = static_cast<long>(list.size());
+    sc_.uavs.resize(list.size());
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string P = index_path("uavs", k);
+      r_.note(P, list[k]);
+      UavSpec<double>& u = sc_.uavs[k];
+      const Map m = r_.open_map(list[k], P,
+                                {"position", "velocity", "target", "offset", "expected_velocity"});
+      if (!m.ok) continue;
+      if (r_.has(m, "position"))
+        r_.read_vec3(r_.get(m, "position"), P + ".position", u.start.position);
+      else
+        r_.missing(m, "position", "the start position [x, y, z] in m");
+      r_.vec3(m, "velocity", u.start.velocity);
+      r_.vec3(m, "offset", u.formation_offset);
+      r_.vec3(m, "expected_velocity", u.expected_velocity);
+      if (r_.has(m, "target")) {
+        r_.read_vec3(r_.get(m, "target"), P + ".target", u.target);
+      } else if (formation_target_ == Given::ok) {
+        u.target = formation_centre_ + u.formation_offset;
+      } else if (formation_target_ == Given::absent) {
+        r_.missing(m, "target",
+                   "the target [x, y, z] in m, or give formation.target and an offset");
+      }
+    }
+  }
+
+  void convert_graph(const Map& root) {
+    const long n = uav_count_;
+    const Map g = r_.sub(root, "graph", {"undirected", "adjacency", "expected_distance"});
+    r_.boolean(g, "undirected", sc_.undirected);
+    if (r_.has(g, "adjacency")) {
+      if (!read_matrix(r_.get(g, "adjacency"), "graph.adjacency", n, sc_.adjacency))
+        graph_failed_ = true;
+    } else if (n > 1) {
+      r_.fail("graph.adjacency", "required key missing (an " + std::to_string(n) + " x " +
+                                     std::to_string(n) +
+                                     " list of lists: a_ij > 0 when UAV i receives from UAV j)");
+      graph_failed_ = true;
+    } else {
+      sc_.adjacency = MatrixXd::Zero(std::max(n, 0L), std::max(n, 0L));
+    }
+    if (r_.has(g, "expected_distance")) {
+      const YAML::Node e = r_.get(g, "expected_distance");
+      if (e.IsScalar()) {
+        double d = 0;
+        if (r_.read_number(e, "graph.expected_distance", d))
+          sc_.expected_distance = MatrixXd::Constant(std::max(n, 0L), std::max(n, 0L), d);
+        else
+          expected_failed_ = true;
+      } else if (!read_matrix(e, "graph.expected_distance", n, sc_.expected_distance)) {
+        expected_failed_ = true;
+      }
+    }
+    // A graph that could not be read is replaced by a valid stand-in (a chain with unit weights
+    // and unit distances) so that iapf::validate still checks everything else.
+    if (n > 0 && graph_failed_) {
+      sc_.adjacency = MatrixXd::Zero(n, n);
+      for (long i = 0; i + 1 < n; ++i) sc_.adjacency(i, i + 1) = sc_.adjacency(i + 1, i) = 1;
+      sc_.undirected = true;
+    }
+    if (n > 0 && (graph_failed_ || expected_failed_)) sc_.expected_distance = MatrixXd::Ones(n, n);
+  }
+
+  void convert_obstacles(const Map& root) {
+    if (!r_.has(root, "obstacles")) return;
+    const YAML::Node list = r_.get(root, "obstacles");
+    if (list.IsNull()) return;
+    if (!list.IsSequence()) {
+      r_.fail("obstacles",
+              "expected a list of obstacles (each a map with type, position, radius), got " +
+                  describe(list));
+      return;
+    }
+    sc_.obstacles.resize(list.size());
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string P = index_path("obstacles", k);
+      r_.note(P, list[k]);
+      ObstacleTrack<double>& t = sc_.obstacles[k];
+      const Map m = r_.open_map(list[k], P, {"type", "position", "radius", "height", "motion"});
+      if (!m.ok) continue;
+      bool type_ok = false;
+      if (r_.has(m, "type"))
+        type_ok = r_.read_choice<ObstacleShape>(r_.get(m, "type"), P + ".type",
+                                                {{"sphere", ObstacleShape::sphere},
+                                                 {"cylinder", ObstacleShape::cylinder},
+                                                 {"hemisphere", ObstacleShape::hemisphere}},
+                                                t.body.shape);
+      else
+        r_.missing(m, "type", "sphere, cylinder or hemisphere");
+      if (r_.has(m, "position"))
+        r_.read_vec3(r_.get(m, "position"), P + ".position", t.body.position);
+      else
+        r_.missing(m, "position", "[x, y, z] in m: sphere centre, or centre of the base disk");
+      if (r_.has(m, "radius"))
+        r_.read_number(r_.get(m, "radius"), P + ".radius", t.body.radius);
+      else
+        r_.missing(m, "radius", "in m");
+      if (type_ok && t.body.shape == ObstacleShape::cylinder) {
+        if (r_.has(m, "height"))
+          r_.read_number(r_.get(m, "height"), P + ".height", t.body.height);
+        else
+          r_.missing(m, "height", "a cylinder's height in m");
+      } else if (type_ok && r_.has(m, "height")) {
+        r_.fail(P + ".height",
+                std::string("only a cylinder has a height (this obstacle is a ") +
+                    (t.body.shape == ObstacleShape::sphere ? "sphere" : "hemisphere") + ")");
+      }
+      if (r_.has(m, "motion")) {
+        const Map mo = r_.open_map(r_.get(m, "motion"), P + ".motion", {"to", "speed"});
+        if (!mo.ok) continue;
+        t.moving = true;
+        t.speed = 1;  // placeholders until read, so that a missing key reports only itself
+        t.end = t.body.position;
+        if (r_.has(mo, "to"))
+          r_.read_vec3(r_.get(mo, "to"), P + ".motion.to", t.end);
+        else
+          r_.missing(mo, "to", "the end point [x, y, z] in m");
+        if (r_.has(mo, "speed"))
+          r_.read_number(r_.get(mo, "speed"), P + ".motion.speed", t.speed);
+        else
+          r_.missing(mo, "speed", "in m/s, > 0");
+      }
+    }
+  }
+
+  // ---- library validation ------------------------------------------------------------------
+
+  /// The YAML key path of a library key path (the few fields whose key differs from the name).
+  static std::string yaml_path(std::string p) {
+    static const std::pair<const char*, const char*> renames[] = {
+        {"controller.unlinked_weight", "controller.unlinked.weight"},
+        {"controller.unlinked_distance", "controller.unlinked.distance"},
+    };
+    for (const auto& [from, to] : renames)
+      if (p == from) return to;
+    const std::string fo = ".formation_offset";
+    if (p.size() > fo.size() && p.compare(p.size() - fo.size(), fo.size(), fo) == 0 &&
+        p.rfind("uavs[", 0) == 0)
+      p.replace(p.size() - fo.size(), fo.size(), ".offset");
+    return p;
+  }
+
+  /// True when the issue follows from a value the loader already reported (left at its default).
+  bool caused_by_loader_error(const std::string& path, const std::string& message) const {
+    // Without UAVs there is no graph to check.
+    if (uav_count_ == 0 && at_or_under(path, "graph")) return true;
+    for (const std::string& f : r_.failed()) {
+      if (related(path, f)) return true;
+      if (message.find(f) != std::string::npos) return true;
+      const std::string c = "controller.";
+      if (f.rfind(c, 0) == 0 && message.find(f.substr(c.size())) != std::string::npos) return true;
+      // A UAV or obstacle with a bad field: its position/size took defaults.
+      for (const char* list : {"uavs[", "obstacles["}) {
+        if (f.rfind(list, 0) != 0) continue;
+        const std::string entity = f.substr(0, f.find(']') + 1);
+        if (at_or_under(path, entity) || message.find(entity) != std::string::npos) return true;
+      }
+    }
+    return false;
+  }
+
+  void validate_with_library() {
+    const ConfigIssues issues = iapf::validate(sc_);
+    for (const ConfigIssue& i : issues) {
+      std::string path = yaml_path(i.path);
+      std::string message = i.message;
+      if (caused_by_loader_error(path, message)) continue;
+      const Diagnostic d{r_.locate(path), path, message};
+      const bool dup = std::any_of(
+          r_.errors().begin(), r_.errors().end(),
+          [&](const Diagnostic& e) { return e.path == d.path && e.message == d.message; });
+      if (!dup) r_.add(d);
+    }
+  }
+
+  enum class Given { absent, ok, failed };
+
+  YamlReader r_;
+  Scenario<double> sc_;
+  bool root_ok_ = false;
+  long uav_count_ = 0;
+  Given formation_target_ = Given::absent;
+  Vec3<double> formation_centre_ = Vec3<double>::Zero();
+  bool graph_failed_ = false;
+  bool expected_failed_ = false;
+};
+
+}  // namespace
+
+LoadResult load_scenario(const std::string& file, const std::vector<Override>& overrides) {
+  try {
+    return ScenarioConverter(file, overrides).run();
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc: still a diagnostic, never a crash
+    LoadResult r;
+    r.errors.push_back(
+        file_problem(file, std::string("internal error while loading: ") + e.what()));
+    return r;
+  }
+}
+
+}  // namespace iapf::cli

@@ -1,0 +1,102 @@
+#include "summary.hpp"
+
+#include <string>
+
+#include "recorder.hpp"
+
+namespace iapf::cli {
+
+namespace {
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string stop_reason(const Simulator<double>& sim) {
+  const Scenario<double>& sc = sim.scenario();
+  if (sim.time() + 0.5 * sc.dt >= sc.duration) return "time.duration reached";
+  if (sc.stop.hold_time > 0)
+    return "all UAVs arrived and stayed " + fmt("%.6g", sc.stop.hold_time) + " s";
+  return "all UAVs arrived";
+}
+
+}  // namespace
+
+std::vector<std::string> check_failures(const Simulator<double>& sim) {
+  std::vector<std::string> out;
+  const Scenario<double>& sc = sim.scenario();
+  const RunStatistics<double>& st = sim.statistics();
+  for (std::size_t k = 0; k < sc.size(); ++k)
+    if (st.arrival_time(k) < 0) out.push_back("UAV " + std::to_string(k + 1) + " did not arrive");
+  const Separation<double>& sep = st.min_separation_seen();
+  if (sc.size() > 1 && !(sep.distance >= sc.safety_distance))
+    out.push_back("min separation " + fmt("%.6g", sep.distance) + " m < safety.uav_separation " +
+                  fmt("%.6g", sc.safety_distance) + " m");
+  const Clearance<double>& cl = st.min_clearance_seen();
+  if (!sc.obstacles.empty() && !(cl.distance > 0))
+    out.push_back("min obstacle clearance " + fmt("%.6g", cl.distance) + " m <= 0 (collision)");
+  if (!st.all_finite_seen()) out.push_back("non-finite state (NaN/Inf)");
+  return out;
+}
+
+void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport& report,
+                   bool check_requested) {
+  const Scenario<double>& sc = sim.scenario();
+  const RunStatistics<double>& st = sim.statistics();
+  const Algorithm alg = sc.controller.algorithm;
+  std::fprintf(out, "scenario        %s (%s)\n", sc.name.c_str(), report.scenario_file.c_str());
+  std::fprintf(out, "algorithm       %s: %s\n", to_string(alg), describe(alg));
+  std::fprintf(out, "simulated       %.6g s of %.6g s, %zu steps of %.6g s (stopped: %s)\n",
+               sim.time(), sc.duration, sim.step_count(), sc.dt, stop_reason(sim).c_str());
+  const double rate =
+      report.wall_seconds > 0 ? static_cast<double>(sim.step_count()) / report.wall_seconds : 0;
+  std::fprintf(out, "wall time       %.3g s (%.0f steps/s)\n", report.wall_seconds, rate);
+  for (std::size_t i = 0; i < report.outputs.size(); ++i)
+    std::fprintf(out, "%s%s\n", i == 0 ? "output          " : "                ",
+                 report.outputs[i].c_str());
+
+  std::fprintf(out, "\n  uav  arrived  at [s]     final distance to target [m]\n");
+  for (std::size_t k = 0; k < sc.size(); ++k) {
+    const double at = st.arrival_time(k);
+    const double d = (sim.states()[k].position - sc.uavs[k].target).norm();
+    std::fprintf(out, "  %3zu  %-7s  %-9s  %.6g\n", k + 1, at >= 0 ? "yes" : "no",
+                 at >= 0 ? fmt("%.6g", at).c_str() : "-", d);
+  }
+  std::fputc('\n', out);
+
+  const Separation<double>& sep = st.min_separation_seen();
+  if (sc.size() < 2) {
+    std::fprintf(out, "min separation  n/a (one UAV)\n");
+  } else {
+    std::fprintf(out,
+                 "min separation  %.6g m, UAV %d and UAV %d at t = %.6g s (safety.uav_separation "
+                 "%.6g m: %s)\n",
+                 sep.distance, sep.uav_a, sep.uav_b, st.min_separation_time(), sc.safety_distance,
+                 sep.distance >= sc.safety_distance ? "ok" : "VIOLATED");
+  }
+  const Clearance<double>& cl = st.min_clearance_seen();
+  if (sc.obstacles.empty() || cl.obstacle < 0) {
+    std::fprintf(out, "min clearance   n/a (no obstacles)\n");
+  } else {
+    const auto o = static_cast<std::size_t>(cl.obstacle);
+    std::fprintf(out, "min clearance   %.6g m, UAV %d to obstacles[%zu] (%s) at t = %.6g s (%s)\n",
+                 cl.distance, cl.uav, o, shape_name(sc.obstacles[o].body.shape),
+                 st.min_clearance_time(), cl.distance > 0 ? "ok" : "COLLISION");
+  }
+  std::fprintf(out, "NaN/Inf         %s\n", st.all_finite_seen() ? "none" : "FOUND");
+  if (check_requested) {
+    const std::vector<std::string> f = check_failures(sim);
+    if (f.empty()) {
+      std::fprintf(out, "check           passed\n");
+    } else {
+      std::fprintf(out, "check           FAILED:");
+      for (std::size_t i = 0; i < f.size(); ++i)
+        std::fprintf(out, "%s %s", i == 0 ? "" : ";", f[i].c_str());
+      std::fputc('\n', out);
+    }
+  }
+}
+
+}  // namespace iapf::cli

@@ -1,0 +1,25 @@
+// The end-of-run report on stdout and the --check verdict. Reads RunStatistics (which the
+// simulator accumulates over every step, not only the recorded ones); computes no physics.
+#pragma once
+
+#include <cstdio>
+#include <iapf/simulator.hpp>
+#include <string>
+#include <vector>
+
+namespace iapf::cli {
+
+struct RunReport {
+  std::string scenario_file;
+  double wall_seconds = 0;
+  std::vector<std::string> outputs;  ///< "DIR/trajectories.csv (N rows)", ...
+};
+
+/// What --check requires: every UAV arrived (and is still there), min separation >=
+/// safety.uav_separation, min obstacle clearance > 0, no NaN/Inf. Empty: passed.
+std::vector<std::string> check_failures(const Simulator<double>& sim);
+
+void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport& report,
+                   bool check_requested);
+
+}  // namespace iapf::cli

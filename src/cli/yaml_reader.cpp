@@ -1,0 +1,459 @@
+#include "yaml_reader.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace iapf::cli {
+
+namespace {
+
+bool quoted(const YAML::Node& n) { return n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str"; }
+
+std::string shorten(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 37) + "..."; }
+
+/// A key that can be part of a key path: [A-Za-z_][A-Za-z0-9_]*.
+bool plain_key(const std::string& k) {
+  if (k.empty() || std::isdigit(static_cast<unsigned char>(k[0]))) return false;
+  return std::all_of(k.begin(), k.end(), [](char c) {
+    return c == '_' || std::isalnum(static_cast<unsigned char>(c));
+  });
+}
+
+}  // namespace
+
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "an empty value";
+  if (n.IsScalar()) {
+    if (quoted(n)) return "the string \"" + shorten(n.Scalar()) + "\"";
+    return "'" + shorten(n.Scalar()) + "'";
+  }
+  if (n.IsSequence())
+    return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " item" : " items");
+  if (n.IsMap()) return "a map";
+  return "an unknown node";
+}
+
+namespace {
+
+enum class NumberText { ok, not_a_number, out_of_range };
+
+/// YAML 1.2 core-schema floats and ints: [-+]?(digits[.digits]|.digits)([eE][-+]?digits)?, .inf,
+/// -.inf, .nan (any of the spellings .inf .Inf .INF). No hex, no "inf" without the dot. A finite
+/// literal too large for a double is out of range (silently making it infinite would hide a typo).
+NumberText parse_number_text(const std::string& s, double& out) {
+  static const char* const inf[] = {".inf", ".Inf", ".INF"};
+  static const char* const nan[] = {".nan", ".NaN", ".NAN"};
+  std::string body = s;
+  bool negative = false;
+  if (!body.empty() && (body[0] == '+' || body[0] == '-')) {
+    negative = body[0] == '-';
+    body.erase(0, 1);
+  }
+  for (const char* w : inf)
+    if (body == w) {
+      out = negative ? -std::numeric_limits<double>::infinity()
+                     : std::numeric_limits<double>::infinity();
+      return NumberText::ok;
+    }
+  for (const char* w : nan)
+    if (s == w) {
+      out = std::numeric_limits<double>::quiet_NaN();
+      return NumberText::ok;
+    }
+  if (body.empty() || !(std::isdigit(static_cast<unsigned char>(body[0])) || body[0] == '.'))
+    return NumberText::not_a_number;
+  double v = 0;
+  const char* b = body.data();
+  const char* e = body.data() + body.size();
+  const auto r = std::from_chars(b, e, v, std::chars_format::general);
+  if (r.ptr != e) return NumberText::not_a_number;
+  if (r.ec == std::errc::result_out_of_range) {
+    // Underflow to (almost) zero is harmless; overflow is not.
+    bool nonzero_digit_before_exponent = false;
+    for (char c : body) {
+      if (c == 'e' || c == 'E') break;
+      if (c >= '1' && c <= '9') nonzero_digit_before_exponent = true;
+    }
+    const std::size_t ex = body.find_first_of("eE");
+    const bool huge = ex == std::string::npos || body[ex + 1] != '-';
+    if (huge && nonzero_digit_before_exponent) return NumberText::out_of_range;
+    v = 0;
+  } else if (r.ec != std::errc()) {
+    return NumberText::not_a_number;
+  }
+  out = negative ? -v : v;
+  return NumberText::ok;
+}
+
+/// Records where each YAML document starts; ignores everything else.
+struct DocumentStarts : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
+bool YamlReader::load(YAML::Node& root) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file_, ec)) {
+    add(file_problem(file_, "cannot read the scenario: it is a directory"));
+    return false;
+  }
+  std::ifstream in(file_, std::ios::binary);
+  if (!in) {
+    add(file_problem(file_, std::string("cannot read the scenario: ") + std::strerror(errno)));
+    return false;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    add(file_problem(file_, std::string("cannot read the scenario: ") + std::strerror(errno)));
+    return false;
+  }
+  try {
+    // Not YAML::LoadAll: yaml-cpp 0.7 loops forever (allocating) on some malformed input,
+    // e.g. a line starting with ',' at the top level, returning the same empty document again
+    // and again without consuming anything. Count the documents with a cap instead.
+    std::istringstream scan_in(text.str());
+    YAML::Parser parser(scan_in);
+    DocumentStarts starts;
+    for (int i = 0; i < 3 && parser.HandleNextDocument(starts); ++i) {
+    }
+    if (starts.marks.size() > 1) {
+      const YAML::Mark& a = starts.marks[0];
+      const YAML::Mark& b = starts.marks[1];
+      if (a.pos == b.pos) {  // the parser made no progress: it cannot read what is here
+        const std::string& t = text.str();
+        const char c = a.pos >= 0 && static_cast<std::size_t>(a.pos) < t.size() ? t[a.pos] : '?';
+        add({mark_location(a), "", std::string("YAML syntax error: unexpected '") + c + "'"});
+      } else {
+        add({mark_location(b), "",
+             "a scenario file holds one YAML document, found more (remove the '---' separator)"});
+      }
+      return false;
+    }
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    add({mark_location(e.mark), "", "YAML syntax error: " + e.msg});
+    return false;
+  }
+  root_location_ = {file_, 1, 1};
+  if (root.IsDefined() && !root.IsNull() && !root.Mark().is_null())
+    root_location_ = mark_location(root.Mark());
+  apply_overrides(root);
+  return true;
+}
+
+SourceLocation YamlReader::mark_location(const YAML::Mark& m) const {
+  if (m.is_null()) return {file_, 0, 0};
+  return {file_, m.line + 1, m.column + 1};
+}
+
+void YamlReader::apply_overrides(YAML::Node& root) {
+  for (const Override& o : overrides_) {
+    const SourceLocation at{o.origin, 0, 0};
+    std::vector<Segment> segs;
+    std::string err;
+    if (!split_path(o.path, segs, err)) {
+      add({at, o.path, err});
+      continue;
+    }
+    YAML::Node value;
+    if (o.parse_value) {
+      try {
+        value = YAML::Load(o.value);
+      } catch (const YAML::Exception& e) {
+        add({at, o.path, "the value '" + o.value + "' is not valid YAML: " + e.msg});
+        continue;
+      }
+    } else {
+      value = YAML::Node(o.value);
+    }
+    if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    YAML::Node cur;
+    cur.reset(root);
+    std::string so_far;
+    bool ok = true;
+    for (std::size_t k = 0; k < segs.size() && ok; ++k) {
+      const Segment& s = segs[k];
+      const bool last = k + 1 == segs.size();
+      if (s.is_index) {
+        if (!cur.IsSequence()) {
+          add({at, so_far,
+               "cannot index " + describe(cur) + " with [" + std::to_string(s.index) + "]"});
+          ok = false;
+          break;
+        }
+        if (s.index >= cur.size()) {
+          add({at, so_far,
+               "index [" + std::to_string(s.index) + "] is out of range: the list has " +
+                   std::to_string(cur.size()) + (cur.size() == 1 ? " item" : " items")});
+          ok = false;
+          break;
+        }
+        so_far = index_path(so_far, s.index);
+        if (last) {
+          cur[s.index] = value;
+        } else {
+          YAML::Node next = cur[s.index];
+          cur.reset(next);
+        }
+      } else {
+        if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap()) {
+          add({at, so_far,
+               "is " + describe(cur) + ", not a map, so it has no key '" + s.key + "'"});
+          ok = false;
+          break;
+        }
+        so_far = child_path(so_far, s.key);
+        if (last) {
+          cur[s.key] = value;
+        } else {
+          YAML::Node next = cur[s.key];
+          cur.reset(next);
+        }
+      }
+    }
+    if (ok) applied_.push_back(o);
+  }
+}
+
+/// The override a path's value came from, if any (the last one given wins).
+const Override* YamlReader::override_for(const std::string& path) const {
+  for (auto it = applied_.rbegin(); it != applied_.rend(); ++it)
+    if (at_or_under(path, it->path)) return &*it;
+  return nullptr;
+}
+
+/// Records where the value at `path` is. `key`: the map key it was given under, if any (a null
+/// value's own mark points past the key, at the next line).
+void YamlReader::note(const std::string& path, const YAML::Node& value, const YAML::Node* key) {
+  if (const Override* o = override_for(path)) {
+    where_[path] = {o->origin, 0, 0};
+    return;
+  }
+  const bool empty_value = !value.IsDefined() || value.IsNull();
+  // A block map or list starts on the line after its key: "graph:" is where it is.
+  const bool block_below_key =
+      key && (value.IsMap() || value.IsSequence()) && value.Style() == YAML::EmitterStyle::Block &&
+      !value.Mark().is_null() && !key->Mark().is_null() && value.Mark().line > key->Mark().line;
+  if (key && (empty_value || block_below_key || value.Mark().is_null()) && !key->Mark().is_null()) {
+    where_[path] = mark_location(key->Mark());
+    return;
+  }
+  if (!value.Mark().is_null()) {
+    where_[path] = mark_location(value.Mark());
+    return;
+  }
+  // A node that an override created on the way to its key: blame that override.
+  for (auto it = applied_.rbegin(); it != applied_.rend(); ++it)
+    if (at_or_under(it->path, path)) {
+      where_[path] = {it->origin, 0, 0};
+      return;
+    }
+}
+
+/// The location of `path`, or of its nearest ancestor that has one.
+SourceLocation YamlReader::locate(std::string path) const {
+  for (;;) {
+    const auto it = where_.find(path);
+    if (it != where_.end()) return it->second;
+    if (path.empty()) return root_location_;
+    path = parent_path(path);
+  }
+}
+
+/// Remembered so that problems a caller finds later, caused by the default the value kept, can be
+/// recognised (see failed()).
+void YamlReader::fail(const std::string& path, const std::string& message) {
+  add({locate(path), path, message});
+  failed_.push_back(path);
+}
+
+YamlReader::Map YamlReader::open_map(const YAML::Node& n, const std::string& path,
+                                     const std::vector<std::string>& keys) {
+  Map m;
+  m.path = path;
+  if (!n.IsDefined() || n.IsNull()) {  // "controller:" with nothing under it: an empty map
+    m.node = YAML::Node(YAML::NodeType::Map);
+    m.ok = true;
+    return m;
+  }
+  if (!n.IsMap()) {
+    std::string msg = "expected a map";
+    if (keys.size() <= 8) msg += " with keys " + join_alternatives(keys);
+    fail(path, msg + ", got " + describe(n));
+    return m;
+  }
+  m.node = n;
+  m.ok = true;
+  std::map<std::string, int> seen;
+  for (const auto& kv : n) {
+    const YAML::Node& key = kv.first;
+    if (!key.IsScalar()) {
+      add({key_location(path, key), path, "keys must be plain names, got " + describe(key)});
+      failed_.push_back(path);
+      continue;
+    }
+    const std::string k = key.Scalar();
+    if (!plain_key(k)) {  // cannot be a schema key, and would make an unreadable path
+      add({key_location(path, key), path,
+           "unknown key '" + shorten(k) + "' (expected " + join_alternatives(keys) + ")"});
+      failed_.push_back(path);
+      continue;
+    }
+    const std::string kp = child_path(path, k);
+    const auto dup = seen.find(k);
+    if (dup != seen.end()) {
+      add({key_location(kp, key), kp,
+           "duplicate key (first given at line " + std::to_string(dup->second) + ")"});
+      failed_.push_back(kp);
+      continue;
+    }
+    seen[k] = key.Mark().is_null() ? 0 : key.Mark().line + 1;
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
+      const std::string near = closest_match(k, keys);
+      std::string msg = "unknown key";
+      if (!near.empty()) {
+        msg += " (did you mean '" + near + "'?)";
+        const YAML::Node& cn = n;
+        if (!cn[near].IsDefined())  // the intended key keeps its default: expect follow-ups
+          failed_.push_back(child_path(path, near));
+      } else {
+        msg += " (expected " + join_alternatives(keys) + ")";
+      }
+      add({key_location(kp, key), kp, msg});
+      failed_.push_back(kp);
+      continue;
+    }
+    note(kp, kv.second, &key);
+  }
+  return m;
+}
+
+SourceLocation YamlReader::key_location(const std::string& path, const YAML::Node& key) const {
+  if (const Override* o = override_for(path)) return {o->origin, 0, 0};
+  if (key.Mark().is_null()) return locate(parent_path(path));
+  return mark_location(key.Mark());
+}
+
+bool YamlReader::has(const Map& m, const char* key) {
+  const YAML::Node& n = m.node;
+  return m.ok && n[key].IsDefined();
+}
+YAML::Node YamlReader::get(const Map& m, const char* key) {
+  const YAML::Node& n = m.node;
+  return n[key];
+}
+/// Reports a missing required key at the map that should hold it.
+void YamlReader::missing(const Map& m, const char* key, const std::string& what) {
+  fail(child_path(m.path, key), "required key missing (" + what + ")");
+}
+
+bool YamlReader::read_number(const YAML::Node& n, const std::string& path, double& out) {
+  if (!n.IsDefined() || !n.IsScalar()) {
+    fail(path, "expected a number, got " + describe(n));
+    return false;
+  }
+  if (quoted(n)) {
+    fail(path, "expected a number, got " + describe(n) + " (write numbers without quotes)");
+    return false;
+  }
+  double v = 0;
+  switch (parse_number_text(n.Scalar(), v)) {
+    case NumberText::ok:
+      break;
+    case NumberText::out_of_range:
+      fail(path, "expected a number, got " + describe(n) +
+                     " (too large for a double; write .inf for infinity)");
+      return false;
+    case NumberText::not_a_number:
+      fail(path, "expected a number, got " + describe(n));
+      return false;
+  }
+  out = v;
+  return true;
+}
+
+bool YamlReader::read_vec3(const YAML::Node& n, const std::string& path, Vec3<double>& out) {
+  if (!n.IsDefined() || !n.IsSequence() || n.size() != 3) {
+    fail(path, "expected a list of 3 numbers [x, y, z], got " + describe(n));
+    return false;
+  }
+  Vec3<double> v;
+  bool ok = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string p = index_path(path, i);
+    note(p, n[i]);
+    ok = read_number(n[i], p, v[static_cast<Eigen::Index>(i)]) && ok;
+  }
+  if (ok) out = v;
+  return ok;
+}
+
+bool YamlReader::read_bool(const YAML::Node& n, const std::string& path, bool& out) {
+  static const char* const yes[] = {"true", "True", "TRUE", "yes", "Yes", "YES", "on", "On", "ON"};
+  static const char* const no[] = {"false", "False", "FALSE", "no", "No",
+                                   "NO",    "off",   "Off",   "OFF"};
+  if (n.IsDefined() && n.IsScalar() && !quoted(n)) {
+    for (const char* w : yes)
+      if (n.Scalar() == w) return out = true, true;
+    for (const char* w : no)
+      if (n.Scalar() == w) return out = false, true;
+  }
+  fail(path, "expected true or false, got " + describe(n));
+  return false;
+}
+
+bool YamlReader::read_string(const YAML::Node& n, const std::string& path, std::string& out) {
+  if (!n.IsDefined() || !n.IsScalar() || n.Scalar().empty()) {
+    fail(path, "expected a non-empty string, got " + describe(n));
+    return false;
+  }
+  out = n.Scalar();
+  return true;
+}
+
+// Optional keys of a map: read when present, keep the struct default otherwise.
+void YamlReader::number(const Map& m, const char* key, double& out) {
+  if (has(m, key)) read_number(get(m, key), child_path(m.path, key), out);
+}
+void YamlReader::vec3(const Map& m, const char* key, Vec3<double>& out) {
+  if (has(m, key)) read_vec3(get(m, key), child_path(m.path, key), out);
+}
+void YamlReader::boolean(const Map& m, const char* key, bool& out) {
+  if (has(m, key)) read_bool(get(m, key), child_path(m.path, key), out);
+}
+YamlReader::Map YamlReader::sub(const Map& m, const char* key,
+                                const std::vector<std::string>& keys) {
+  if (!has(m, key)) {
+    Map empty;
+    empty.node = YAML::Node(YAML::NodeType::Map);
+    empty.path = child_path(m.path, key);
+    empty.ok = false;  // nothing to read
+    return empty;
+  }
+  return open_map(get(m, key), child_path(m.path, key), keys);
+}
+
+}  // namespace iapf::cli

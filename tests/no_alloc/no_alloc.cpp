@@ -1,0 +1,130 @@
+// Proof that a control step and a simulator step allocate nothing after set-up (STYLE habit 3):
+// Eigen's run-time malloc check (EIGEN_RUNTIME_NO_MALLOC) plus a global counting operator new.
+// Its own executable, because EIGEN_RUNTIME_NO_MALLOC must be defined in every translation unit
+// that includes Eigen, and a replaced operator new is global to the program.
+#define EIGEN_RUNTIME_NO_MALLOC
+#include "iapf/iapf.hpp"
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+static std::atomic<long> g_news{0};
+
+// GCC 12 warns that free() pairs with a "mismatched" new: both are ours, and both use malloc.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
+void* operator new(std::size_t n) {
+  ++g_news;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_news;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+template <class S>
+iapf::Scenario<S> diamond() {
+  using iapf::Vec3;
+  iapf::Scenario<S> sc;
+  const Vec3<S> start[4] = {{20, 480, S(129.6)}, {S(5.9), S(465.9), 95}, {S(34.1), S(494.1), 95},
+                            {20, 480, S(60.4)}};
+  const Vec3<S> offset[4] = {{0, 0, S(34.641016)}, {S(-14.142136), S(-14.142136), 0},
+                             {S(14.142136), S(14.142136), 0}, {0, 0, S(-34.641016)}};
+  for (int k = 0; k < 4; ++k) {
+    iapf::UavSpec<S> u;
+    u.start.position = start[k];
+    u.start.velocity = {S(3.5), S(-3.5), 0};
+    u.target = start[k] + Vec3<S>(450, -450, 0);
+    u.formation_offset = offset[k];
+    sc.uavs.push_back(u);
+  }
+  sc.adjacency.resize(4, 4);
+  sc.adjacency << 0, 2, 2, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 2, 2, 0;
+  const auto add = [&](iapf::ObstacleShape shape, Vec3<S> p, S r, S h) {
+    iapf::ObstacleTrack<S> t;
+    t.body.shape = shape;
+    t.body.position = p;
+    t.body.radius = r;
+    t.body.height = h;
+    sc.obstacles.push_back(t);
+  };
+  add(iapf::ObstacleShape::cylinder, {50, 382, 0}, 15, 200);
+  add(iapf::ObstacleShape::hemisphere, {350, 50, 0}, 40, 1);
+  add(iapf::ObstacleShape::sphere, {135, 365, 95}, 20, 1);
+  add(iapf::ObstacleShape::sphere, {120, 420, 95}, 10, 1);  // near the start: fields active
+  sc.obstacles.back().moving = true;
+  sc.obstacles.back().end = {25, 120, 95};
+  sc.obstacles.back().speed = 5;
+  sc.controller.repulsive.d_min = 2;
+  sc.controller.repulsive.d_max = 20;
+  sc.controller.inter_uav.d_min = 5;
+  sc.controller.inter_uav.inner_region = iapf::InnerRegion::barrier;
+  sc.controller.unlinked_weight = 1;
+  sc.controller.scales.length_unit = 10;
+  sc.controller.velocity_damping = 1;
+  return sc;
+}
+
+template <class S>
+bool check(const char* name, iapf::DistanceBackend backend, iapf::SurfacePointRule rule,
+           iapf::Algorithm algorithm) {
+  iapf::Scenario<S> sc = diamond<S>();
+  sc.controller.distance_backend = backend;
+  sc.controller.surface_point = rule;
+  sc.controller.algorithm = algorithm;
+  iapf::Simulator<S> sim(sc);  // set-up may allocate
+  const long before = g_news.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  long repulsive_steps = 0;
+  for (int k = 0; k < 2000; ++k) {  // 100 s past the obstacles
+    sim.step();
+    for (const auto& out : sim.outputs()) repulsive_steps += out.repulsive.isZero() ? 0 : 1;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  if (repulsive_steps == 0) {
+    std::printf("%s: no obstacle was ever in range: the run does not exercise the fields\n", name);
+    return false;
+  }
+  const long allocations = g_news.load() - before;
+  std::printf("%-40s %s: %ld allocations in 2000 simulator steps\n", name, iapf::to_string(algorithm),
+              allocations);
+  return allocations == 0 && sim.step_count() == 2000;
+}
+
+}  // namespace
+
+int main() {
+  bool ok = true;
+  for (auto a : {iapf::Algorithm::classic_apf, iapf::Algorithm::iapf, iapf::Algorithm::ref27,
+                 iapf::Algorithm::iapf_consensus}) {
+    ok &= check<double>("double, closed form, closest point", iapf::DistanceBackend::closed_form,
+                        iapf::SurfacePointRule::closest_point, a);
+    ok &= check<float>("float, closed form, closest point", iapf::DistanceBackend::closed_form,
+                       iapf::SurfacePointRule::closest_point, a);
+  }
+  ok &= check<double>("double, FCL, closest point", iapf::DistanceBackend::fcl,
+                      iapf::SurfacePointRule::closest_point, iapf::Algorithm::iapf_consensus);
+  ok &= check<double>("double, closed form, centre line", iapf::DistanceBackend::closed_form,
+                      iapf::SurfacePointRule::centre_line, iapf::Algorithm::iapf_consensus);
+  // The counter itself must see allocations, or the check above proves nothing.
+  const long before = g_news.load();
+  { std::vector<int> v(16); (void)v; }
+  if (g_news.load() == before) {
+    std::printf("counting operator new is not active\n");
+    ok = false;
+  }
+  std::printf(ok ? "no allocation in any step\n" : "FAILED\n");
+  return ok ? 0 : 1;
+}

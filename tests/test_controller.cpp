@@ -1,0 +1,256 @@
+// The per-UAV control law (Eq. 27) and the baselines of §5.2, as one UAV computes it on board.
+#include <catch2/catch.hpp>
+
+#include "iapf/controller.hpp"
+#include "iapf/dynamics.hpp"
+
+#include <random>
+
+using namespace iapf;
+
+namespace {
+
+template <class S>
+ControllerParams<S> paper_params(Algorithm a = Algorithm::iapf_consensus) {
+  ControllerParams<S> p;  // §5.1: q = 0.5, gamma = (0.001, 0.5, 1)
+  p.algorithm = a;
+  p.repulsive.d_min = S(2);
+  p.repulsive.d_max = S(20);
+  p.inter_uav.d_min = S(5);
+  p.inter_uav.d_max = S(100);
+  return p;
+}
+
+template <class S>
+UavSetup<S> uav1() {  // UAV 1 of the diamond: links to 2 and 3 with a_ij = 2, d_uij = 40 m
+  UavSetup<S> u;
+  u.id = 1;
+  u.target = Vec3<S>(S(470), S(30), S(129.6));
+  u.formation_offset = Vec3<S>(S(0), S(0), S(34.641016));
+  u.links = {{2, S(2), S(40)}, {3, S(2), S(40)}};
+  return u;
+}
+
+template <class S>
+NeighbourMessage<S> message(int sender, const Vec3<S>& x, const Vec3<S>& v, const Vec3<S>& offset,
+                            S stamp = S(0)) {
+  NeighbourMessage<S> m;
+  m.sender = sender;
+  m.stamp = stamp;
+  m.state.position = x;
+  m.state.velocity = v;
+  m.formation_offset = offset;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("A4 output is u_c + gamma3 (F_ut + sum F_uop + sum F_uij) (Eq. 27)", "[controller]") {
+  using S = double;
+  ControllerParams<S> p = paper_params<S>();
+  p.gains.gamma3 = 0.7;
+  const Controller<S> c(p, uav1<S>());
+  AgentState<S> self;
+  self.position = Vec3<S>(100, 300, 120);
+  self.velocity = Vec3<S>(3, -3, 0.5);
+  const std::vector<NeighbourMessage<S>> msgs = {
+      message<S>(2, Vec3<S>(85, 290, 90), Vec3<S>(3.5, -3.5, 0), Vec3<S>(-14.14, -14.14, 0)),
+      message<S>(3, Vec3<S>(118, 312, 88), Vec3<S>(2.5, -3.0, 0), Vec3<S>(14.14, 14.14, 0))};
+  const std::vector<SensedUav<S>> sensed = {{2, msgs[0].state.position}, {3, msgs[1].state.position}};
+  Obstacle<S> sphere;
+  sphere.position = Vec3<S>(110, 300, 100);
+  sphere.radius = 10;
+  const std::vector<Obstacle<S>> obstacles = {sphere};
+  ControlInput<S> in;
+  in.self = self;
+  in.messages = msgs;
+  in.sensed_uavs = sensed;
+  in.obstacles = obstacles;
+  const ControlOutput<S> out = c.step(in);
+
+  // The same sum assembled from the kernels by hand.
+  FieldScales<S> sc;
+  Vec3<S> u_c = Vec3<S>::Zero();
+  const auto own = formation_error<S>(self, uav1<S>().formation_offset, Vec3<S>::Zero());
+  for (const auto& m : msgs)
+    u_c += consensus_term(own, formation_error<S>(m.state, m.formation_offset, Vec3<S>::Zero()), 2.0,
+                          p.gains);
+  const Vec3<S> f_att = attractive_force(self.position, uav1<S>().target, p.attractive, sc).force;
+  const SurfacePoint<S> sp = closest_surface_point(sphere, self.position);
+  ObstacleView<S> view{sp.point, sp.normal, sp.signed_distance, sphere.geometric_centre(), 0.0};
+  const Vec3<S> f_rep = repulsive_force(self.position, uav1<S>().target, view, p.repulsive, sc).force;
+  Vec3<S> f_uav = Vec3<S>::Zero();
+  for (const auto& m : msgs)
+    f_uav += inter_uav_force(self.position, m.state.position, 2.0, 40.0, p.inter_uav, sc).force;
+  const Vec3<S> expected = u_c + 0.7 * (f_att + f_rep + f_uav);
+  CHECK(out.messages_used == 2);
+  CHECK_FALSE(out.barrier);
+  CHECK((out.consensus - u_c).norm() < 1e-12);
+  CHECK(f_rep.norm() > 0);  // the obstacle is in range: the test exercises every term
+  CHECK((out.acceleration - expected).norm() < 1e-9 * expected.norm());
+}
+
+TEST_CASE("the baselines differ from A4 exactly as §5.2 describes", "[controller]") {
+  using S = double;
+  AgentState<S> self;
+  self.position = Vec3<S>(100, 300, 120);
+  self.velocity = Vec3<S>(3, -3, 0);
+  const std::vector<NeighbourMessage<S>> msgs = {
+      message<S>(2, Vec3<S>(70, 300, 120), Vec3<S>(0, 0, 0), Vec3<S>(-14.14, -14.14, 0))};
+  const std::vector<SensedUav<S>> sensed = {{2, msgs[0].state.position}};
+  Obstacle<S> moving;
+  moving.position = Vec3<S>(112, 300, 120);
+  moving.radius = 5;
+  moving.velocity = Vec3<S>(0, 2, 0);
+  const std::vector<Obstacle<S>> obstacles = {moving};
+  ControlInput<S> in;
+  in.self = self;
+  in.messages = msgs;
+  in.sensed_uavs = sensed;
+  in.obstacles = obstacles;
+  const auto run = [&](Algorithm a) { return Controller<S>(paper_params<S>(a), uav1<S>()).step(in); };
+  const auto a1 = run(Algorithm::classic_apf), a2 = run(Algorithm::iapf), a3 = run(Algorithm::ref27),
+             a4 = run(Algorithm::iapf_consensus);
+  SECTION("A1: traditional APF, no inter-UAV field, no consensus") {
+    CHECK(a1.inter_uav.isZero());
+    CHECK(a1.consensus.isZero());
+    FieldScales<S> sc;
+    CHECK(a1.attractive.isApprox(
+        classic_attractive_force(self.position, uav1<S>().target, paper_params<S>().classic, sc).force));
+  }
+  SECTION("A2: the IAPF alone has the inter-UAV field but no consensus") {
+    CHECK_FALSE(a2.inter_uav.isZero());
+    CHECK(a2.consensus.isZero());
+    CHECK(a2.repulsive.isApprox(a4.repulsive));
+  }
+  SECTION("A3: consensus, unweighted inter-UAV field, repulsion blind to the obstacle speed") {
+    CHECK(a3.consensus.isApprox(a4.consensus));
+    CHECK(a3.inter_uav.isApprox(a4.inter_uav / 2.0));  // a_ij = 2 replaced by 1
+    CHECK(a3.repulsive.norm() < a4.repulsive.norm());  // e^{v_o - rho} > e^{-rho}
+  }
+}
+
+TEST_CASE("inside d_omin (+infinity, Eq. 16) only the barrier acts, at the acceleration limit",
+          "[controller]") {
+  using S = double;
+  ControllerParams<S> p = paper_params<S>();
+  p.max_acceleration = 50;
+  const Controller<S> c(p, uav1<S>());
+  Obstacle<S> sphere;
+  sphere.position = Vec3<S>(0, 0, 100);
+  sphere.radius = 10;
+  const std::vector<Obstacle<S>> obstacles = {sphere};
+  ControlInput<S> in;
+  in.self.position = Vec3<S>(0, 0, 111);  // 1 m from the surface, inside d_omin = 2 m
+  in.obstacles = obstacles;
+  const ControlOutput<S> out = c.step(in);
+  CHECK(out.barrier);
+  CHECK(out.acceleration.isApprox(Vec3<S>(0, 0, 50)));
+}
+
+TEST_CASE("messages that are stale, unknown or not finite are ignored", "[controller]") {
+  using S = double;
+  ControllerParams<S> p = paper_params<S>();
+  p.message_timeout = 0.5;
+  const Controller<S> c(p, uav1<S>());
+  std::vector<NeighbourMessage<S>> msgs = {
+      message<S>(2, Vec3<S>(0, 0, 0), Vec3<S>(0, 0, 0), Vec3<S>(0, 0, 0), 9.8),   // fresh
+      message<S>(3, Vec3<S>(0, 0, 0), Vec3<S>(0, 0, 0), Vec3<S>(0, 0, 0), 9.0),   // stale
+      message<S>(4, Vec3<S>(0, 0, 0), Vec3<S>(0, 0, 0), Vec3<S>(0, 0, 0), 10.0),  // not a neighbour
+      message<S>(2, Vec3<S>(NAN, 0, 0), Vec3<S>(0, 0, 0), Vec3<S>(0, 0, 0), 10.0)};
+  ControlInput<S> in;
+  in.time = 10;
+  in.self.position = Vec3<S>(1, 2, 3);
+  in.messages = msgs;
+  const ControlOutput<S> out = c.step(in);
+  CHECK(out.messages_used == 1);
+  CHECK(out.messages_ignored == 3);
+  CHECK(out.acceleration.allFinite());
+}
+
+TEST_CASE("configuration is validated once and every problem is named", "[controller]") {
+  using S = double;
+  ControllerParams<S> p = paper_params<S>();
+  p.repulsive.q = 1.5;
+  p.repulsive.d_max = 1;  // below d_min = 2
+  p.gains.gamma2 = -1;
+  UavSetup<S> u = uav1<S>();
+  u.links.push_back({1, 2, 40});  // to itself
+  const ConfigIssues issues = Controller<S>::validate(p, u);
+  std::vector<std::string> paths;
+  for (const auto& i : issues) paths.push_back(i.path);
+  CHECK(std::find(paths.begin(), paths.end(), "controller.repulsive.q") != paths.end());
+  CHECK(std::find(paths.begin(), paths.end(), "controller.repulsive.d_max") != paths.end());
+  CHECK(std::find(paths.begin(), paths.end(), "controller.gains.gamma2") != paths.end());
+  CHECK(std::find(paths.begin(), paths.end(), "uav.links[2].neighbour") != paths.end());
+  CHECK_THROWS_AS(Controller<S>(p, u), std::invalid_argument);
+}
+
+TEMPLATE_TEST_CASE("degenerate geometry gives finite, bounded commands", "[controller][degenerate]",
+                   float, double) {
+  using S = TestType;
+  for (Algorithm a : {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27,
+                      Algorithm::iapf_consensus}) {
+    ControllerParams<S> p = paper_params<S>(a);
+    p.inter_uav.inner_region = InnerRegion::barrier;
+    p.max_acceleration = S(100);
+    const UavSetup<S> setup = uav1<S>();
+    const Controller<S> c(p, setup);
+    Obstacle<S> sphere, cyl, dome;
+    sphere.position = Vec3<S>(S(0), S(0), S(100));
+    sphere.radius = S(10);
+    cyl.shape = ObstacleShape::cylinder;
+    cyl.position = Vec3<S>(S(50), S(0), S(0));
+    cyl.radius = S(5);
+    cyl.height = S(80);
+    dome.shape = ObstacleShape::hemisphere;
+    dome.position = Vec3<S>(S(-50), S(0), S(0));
+    dome.radius = S(20);
+    const std::vector<Obstacle<S>> obstacles = {sphere, cyl, dome};
+    const std::vector<Vec3<S>> places = {
+        setup.target,                         // at the target (r^(q-1) and 1/rho singular)
+        setup.target + Vec3<S>(S(40), S(0), S(0)),  // exactly d_uij from the target (rho = 0)
+        sphere.position,                      // at an obstacle centre
+        sphere.position + Vec3<S>(S(3), S(0), S(0)),  // inside an obstacle
+        Vec3<S>(S(50), S(0), S(40)),          // on a cylinder axis
+        dome.position,                        // at the hemisphere's base centre
+        Vec3<S>(S(1e7), S(-1e7), S(1e7))};    // very far away
+    for (const Vec3<S>& x : places) {
+      const std::vector<NeighbourMessage<S>> msgs = {
+          message<S>(2, x, Vec3<S>::Zero(), Vec3<S>::Zero()),  // coincident neighbour
+          message<S>(3, x + Vec3<S>(S(1e-6), S(0), S(0)), Vec3<S>::Zero(), Vec3<S>::Zero())};
+      const std::vector<SensedUav<S>> sensed = {{2, x}, {3, msgs[1].state.position}, {-1, x}};
+      ControlInput<S> in;
+      in.self.position = x;
+      in.messages = msgs;
+      in.sensed_uavs = sensed;
+      in.obstacles = obstacles;
+      const ControlOutput<S> out = c.step(in);
+      INFO("algorithm " << to_string(a) << " at " << x.transpose());
+      CHECK(out.acceleration.allFinite());
+      CHECK(out.acceleration.norm() <= p.max_acceleration * (S(1) + S(4) * std::numeric_limits<S>::epsilon()));
+    }
+  }
+}
+
+TEST_CASE("a non-finite own state gives a zero command and says so", "[controller][degenerate]") {
+  const Controller<double> c(paper_params<double>(), uav1<double>());
+  ControlInput<double> in;
+  in.self.position = Vec3<double>(NAN, 0, 0);
+  const ControlOutput<double> out = c.step(in);
+  CHECK(out.invalid_state);
+  CHECK(out.acceleration.isZero());
+}
+
+TEST_CASE("the integrator holds |v| <= v_max (Eq. 1) and is semi-implicit Euler (Eq. 2)",
+          "[dynamics]") {
+  DynamicsParams<double> p;
+  p.max_speed = 10;
+  AgentState<double> s;
+  s.velocity = Vec3<double>(3, 0, 0);
+  const AgentState<double> a = integrate(s, Vec3<double>(0, 20, 0), 0.1, p);
+  CHECK(a.velocity.isApprox(Vec3<double>(3, 2, 0)));
+  CHECK(a.position.isApprox(0.1 * a.velocity));  // x+ uses v+
+  const AgentState<double> b = integrate(s, Vec3<double>(1e6, 0, 0), 0.1, p);
+  CHECK(b.velocity.norm() == Approx(10.0));
+}
