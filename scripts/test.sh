@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Configure, build and run every test (unit, CLI, install + consumer).
+#
+#   scripts/test.sh                  Release build in build/
+#   scripts/test.sh --sanitize       ASan + UBSan build in build-asan/ (also: IAPF_TEST_SANITIZE=1)
+#   scripts/test.sh [--sanitize] -R cli     further arguments go to ctest
+#
+# Environment: IAPF_CMAKE_ARGS (extra configure arguments, word-split), CTEST_PARALLEL_LEVEL,
+# IAPF_SKIP_DEPS=1, IAPF_ASAN_BUILD_TYPE (default RelWithDebInfo).
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+sanitize="${IAPF_TEST_SANITIZE:-0}"
+if [[ "${1:-}" == "--sanitize" ]]; then
+  sanitize=1
+  shift
+fi
+
+bash scripts/install-deps.sh
+
+# shellcheck disable=SC2206  # word splitting of IAPF_CMAKE_ARGS is intended
+extra=(${IAPF_CMAKE_ARGS:-})
+if [[ "$sanitize" == 1 ]]; then
+  build_dir=build-asan
+  cfg=(-DCMAKE_BUILD_TYPE="${IAPF_ASAN_BUILD_TYPE:-RelWithDebInfo}" -DIAPF_SANITIZE=ON)
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-strict_string_checks=1:detect_stack_use_after_return=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+else
+  build_dir=build
+  cfg=(-DCMAKE_BUILD_TYPE=Release -DIAPF_SANITIZE=OFF)
+fi
+
+cmake -S . -B "$build_dir" "${cfg[@]}" -DIAPF_BUILD_TESTS=ON -DIAPF_BUILD_CLI=ON "${extra[@]}"
+cmake --build "$build_dir" -j"$(nproc)"
+ctest --test-dir "$build_dir" --output-on-failure --no-tests=error "$@"
