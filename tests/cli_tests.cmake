@@ -4,7 +4,14 @@
 #   cli.help, cli.version, cli.usage_errors     command line
 #   cli.run.*                                    runs of the small scenarios in tests/cli/scenarios:
 #                                                exit status, CSV headers, row counts, recorded
-#                                                times, summary consistency, no temporaries
+#                                                times, summary consistency, no temporaries; every
+#                                                run also checks metrics.csv, pairs.csv and
+#                                                summary.json against each other, trajectories.csv
+#                                                and the terminal summary
+#   cli.metrics.*                                every step recorded: the driver recomputes the
+#                                                streaming metrics (min separation, encounter,
+#                                                recovery, consensus, collisions, stagnation) from
+#                                                the CSV files and compares them with summary.json
 #   cli.check_fails                              --check exits 3 when a UAV does not arrive
 #   cli.diamond_check                            scenarios/diamond.yaml passes --check
 #   cli.invalid.<fixture>                        tests/cli/invalid/*.yaml: exit 2, the expected
@@ -57,6 +64,59 @@ iapf_cli_test(cli.check_fails run $<TARGET_FILE:iapf_sim> "${_cli_two}"
               "${_cli_out}/check_fails" --rc 3 --uavs 2 --interval 0.5 --static 1
               --stdout "FAILED: UAV 1 did not arrive" --stdout "UAV 2 did not arrive"
               -- --check --duration 2)
+# Metrics (docs/metrics.md) with every step recorded, so that summary.json must equal what the
+# driver recomputes from the CSV files.
+iapf_cli_test(cli.metrics.two_uavs_every_step run $<TARGET_FILE:iapf_sim> "${_cli_two}"
+              "${_cli_out}/metrics_two_uavs" --uavs 2 --interval 0.05 --static 1
+              --json "thresholds.encounter_distance=10" --json "thresholds.formation_tolerance=2"
+              --json "collisions.uav_uav.count=0" --json "last_obstacle_encounter=number"
+              --json "formation_recovery.time=number" --json "velocity_consensus_time=null"
+              --json "check.passed=true" -- --record-interval 0)
+# Thresholds from the command line reach the metrics; an encounter distance of 0 means no
+# encounter (the UAVs never touch the sphere), so the recovery has no "after".
+iapf_cli_test(cli.metrics.thresholds run $<TARGET_FILE:iapf_sim> "${_cli_two}"
+              "${_cli_out}/metrics_thresholds" --uavs 2 --interval 0.05 --static 1
+              --json "thresholds.encounter_distance=0" --json "thresholds.hold_time=2"
+              --json "thresholds.velocity_tolerance=0.5" --json "last_obstacle_encounter=null"
+              --json "formation_recovery.after_encounter=null"
+              --stdout "last encounter  none (no UAV came within 0 m of an obstacle)"
+              -- --record-interval 0 --set metrics.encounter_distance=0
+                 --set metrics.hold_time=2 --set metrics.velocity_tolerance=0.5)
+# metrics.enabled: false: the streaming metrics are null, the per-instant CSV files stay.
+iapf_cli_test(cli.metrics.disabled run $<TARGET_FILE:iapf_sim> "${_cli_two}"
+              "${_cli_out}/metrics_disabled" --uavs 2 --interval 0.5 --static 1
+              --stdout "metrics         disabled" --json "metrics_enabled=false"
+              --json "collisions.uav_uav.count=null" --json "uavs[0].stagnated=null"
+              --json "check.passed=true" -- --set metrics.enabled=false --check)
+# No obstacles: no clearance, no encounter; recovery and consensus from the start.
+iapf_cli_test(cli.metrics.no_obstacles run $<TARGET_FILE:iapf_sim> "${_cli_two}"
+              "${_cli_out}/metrics_no_obstacles" --uavs 2 --interval 0.05
+              --json "obstacles=[]" --json "min_clearance.distance=null"
+              --json "last_obstacle_encounter=null" --json "formation_recovery.time=0"
+              --json "formation_recovery.after_encounter=null"
+              --stdout "last encounter  n/a (no obstacles)"
+              -- --set "obstacles=[]" --record-interval 0)
+# A UAV held still far from its target stagnates: UAV 1 starts with max_speed ~ 0.
+iapf_cli_test(cli.metrics.stagnation run $<TARGET_FILE:iapf_sim> "${_cli_one}"
+              "${_cli_out}/metrics_stagnation" --uavs 1 --interval 0.1 --static 2 --moving 1
+              --json "uavs[0].stagnated=true" --json "uavs[0].stagnation_time=0"
+              --json "uavs[0].stagnation_position=[0,0,10]" --stdout "yes, from t = 0 s"
+              -- --set dynamics.max_speed=0.01 --set "uavs[0].velocity=[0,0,0]"
+                 --set metrics.stagnation_time=2
+                 --record-interval 0)
+# The paper's two diamond scenarios, every step recorded, with A4 and with A3 (whose repulsion
+# ignores the obstacle speed).
+foreach(_scenario diamond diamond_crossing)
+  foreach(_alg A3 A4)
+    iapf_cli_test(cli.metrics.${_scenario}_${_alg} run $<TARGET_FILE:iapf_sim>
+                  "${PROJECT_SOURCE_DIR}/scenarios/${_scenario}.yaml"
+                  "${_cli_out}/metrics_${_scenario}_${_alg}" --uavs 4 --interval 0.05
+                  --static 8 --moving 1 --json "algorithm=\"${_alg}\""
+                  --json "thresholds.encounter_distance=20"
+                  -- --algorithm ${_alg} --record-interval 0)
+  endforeach()
+endforeach()
+
 # The paper's scenario (§5.1). Whether it passes --check depends on the model tuning.
 iapf_cli_test(cli.diamond_check run $<TARGET_FILE:iapf_sim>
               "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/diamond"
@@ -77,3 +137,21 @@ endforeach()
 iapf_cli_test(cli.unwritable_out unwritable $<TARGET_FILE:iapf_sim> "${_cli_two}"
               "${_cli_out}/unwritable")
 iapf_cli_test(cli.sigint sigint $<TARGET_FILE:iapf_sim> "${_cli_two}" "${_cli_out}/sigint")
+
+# Acceptance (issue "walking skeleton", done-when): both diamond scenarios run with every step
+# recorded, then tools/check_run.py re-checks the CSV files with its own obstacle geometry: every
+# UAV ends within the arrival tolerance, no two UAVs closer than the safety distance, no UAV inside
+# an obstacle (the moving one included), no NaN. The two numbers are the scenarios' own
+# stop.arrival_tolerance and safety.uav_separation.
+foreach(_scenario diamond diamond_crossing)
+  add_test(NAME accept.${_scenario}.run
+           COMMAND $<TARGET_FILE:iapf_sim> "${PROJECT_SOURCE_DIR}/scenarios/${_scenario}.yaml"
+                   --out "${_cli_out}/accept_${_scenario}" --record-interval 0 --check --quiet)
+  set_tests_properties(accept.${_scenario}.run PROPERTIES LABELS accept TIMEOUT 120
+                       FIXTURES_SETUP accept_${_scenario})
+  add_test(NAME accept.${_scenario}.csv_check
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/tools/check_run.py"
+                   "${_cli_out}/accept_${_scenario}" --arrival-tolerance 2.0 --separation 2.0)
+  set_tests_properties(accept.${_scenario}.csv_check PROPERTIES LABELS accept TIMEOUT 120
+                       FIXTURES_REQUIRED accept_${_scenario})
+endforeach()

@@ -224,7 +224,7 @@ TEMPLATE_TEST_CASE("inter-UAV force (Eq. 22) is minus the gradient of Eq. 21 in 
   }
 }
 
-TEST_CASE("Eq. 22 as printed does not vanish just above d_uij; the deviation form does", "[fields]") {
+TEST_CASE("Eq. 22 as printed does not vanish just above d_uij, the deviation form does", "[fields]") {
   InterUavParams<double> p;
   p.d_min = 2;
   p.d_max = 100;

@@ -438,7 +438,7 @@ TEMPLATE_TEST_CASE("validate of a track rejects non-positive or NaN speed and no
 
 TEMPLATE_TEST_CASE(
     "geometric_centre is the sphere centre, the cylinder mid-axis, the hemisphere "
-    "base centre; speed() is |velocity|",
+    "base centre, and speed() is |velocity|",
     "[obstacles]", float, double) {
   using S = TestType;
   Obstacle<S> o;
@@ -891,7 +891,7 @@ TEMPLATE_TEST_CASE("centre_line_surface_point equals closest_surface_point for s
 
 TEMPLATE_TEST_CASE(
     "centre_line_surface_point: documented choices at the centre and below a "
-    "hemisphere; rays through cylinder caps and side",
+    "hemisphere, and rays through cylinder caps and side",
     "[obstacles][centre_line]", float, double) {
   using S = TestType;
   Obstacle<S> o;
@@ -991,7 +991,7 @@ TEMPLATE_TEST_CASE(
 }
 
 TEMPLATE_TEST_CASE(
-    "ObstacleTrack::at: a static track stays put with zero velocity; a zero-length "
+    "ObstacleTrack::at: a static track stays put with zero velocity, and a zero-length "
     "path is already at rest",
     "[obstacles][track]", float, double) {
   using S = TestType;

@@ -1,13 +1,20 @@
 // Run statistics computed from the simulated states: arrival, separation between UAVs, clearance
-// from obstacles, finiteness. Pure functions plus a small accumulator; no I/O.
+// from obstacles, finiteness (RunStatistics); the formation and velocity errors of Eq. 30, the
+// Lyapunov function of Eq. 38, and the streaming comparison metrics of §5.2 (FormationMetrics:
+// obstacle encounter, formation recovery, velocity consensus, stagnation, collision episodes).
+// Pure functions plus small accumulators that allocate only when constructed; no I/O. Every
+// definition is in docs/metrics.md.
 #pragma once
 
 #include "iapf/controller.hpp"
 #include "iapf/graph.hpp"
 #include "iapf/obstacles.hpp"
+#include "iapf/scenario.hpp"
 #include "iapf/types.hpp"
 
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace iapf {
@@ -60,12 +67,16 @@ class RunStatistics {
 
   void observe(S t, Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
                Span<const Obstacle<S>> obstacles) noexcept {
-    const Separation<S> sep = min_separation(states);
+    observe(t, states, targets, min_separation(states), min_clearance(states, obstacles));
+  }
+  /// The same, with this instant's min_separation() and min_clearance() already computed (e.g.
+  /// by FormationMetrics::observe(), so that the O(n^2) scan runs once per step).
+  void observe(S t, Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
+               const Separation<S>& sep, const Clearance<S>& cl) noexcept {
     if (sep.distance < separation_.distance) {
       separation_ = sep;
       separation_time_ = t;
     }
-    const Clearance<S> cl = min_clearance(states, obstacles);
     if (cl.distance < clearance_.distance) {
       clearance_ = cl;
       clearance_time_ = t;
@@ -209,5 +220,342 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
   }
   return v;
 }
+
+namespace detail {
+
+/// Slack for comparing durations between simulated times t = k dt: 64 ulps of the larger time, so
+/// that a hold of exactly 5 s measured as 17.5 - 12.5 is not lost to rounding.
+template <class S>
+inline S time_slack(S t) noexcept {
+  const S a = std::abs(t);
+  return S(64) * std::numeric_limits<S>::epsilon() * (a > S(1) ? a : S(1));
+}
+
+}  // namespace detail
+
+/// Episodes of a state (e.g. "UAV i closer than the safety distance to UAV j"): how many times
+/// some pair entered it, and when the first entry was.
+template <class S>
+struct EpisodeCount {
+  std::size_t count = 0;
+  std::optional<S> first_time;  ///< [s] empty while count == 0
+};
+
+/// A UAV's first stagnation episode (a local minimum of the field): slower than
+/// MetricParams::stagnation_speed while farther than stop.arrival_tolerance from its target,
+/// continuously for at least MetricParams::stagnation_time.
+template <class S>
+struct StagnationRecord {
+  std::optional<S> start_time;          ///< [s] start of the first such episode; empty: none
+  Vec3<S> position = Vec3<S>::Zero();   ///< [m] where the UAV was at start_time
+  bool stagnated() const noexcept { return start_time.has_value(); }
+};
+
+/// The closest any UAV came to one obstacle's surface over a run.
+template <class S>
+struct ObstacleClearance {
+  S distance = std::numeric_limits<S>::infinity();  ///< smallest signed distance [m] (< 0: inside)
+  int uav = -1;                                      ///< id (1-based); -1 before any observation
+  S time = S(0);                                     ///< [s] when (the first time it was reached)
+};
+
+/// The formation-recovery time: absolute, and after the last obstacle encounter.
+template <class S>
+struct RecoveryTime {
+  std::optional<S> time;             ///< [s] empty: not recovered (or not for hold_time)
+  std::optional<S> after_encounter;  ///< [s] time - last encounter; empty also without encounter
+};
+
+/// What FormationMetrics measures at one instant (one row of the CLI's metrics.csv).
+template <class S>
+struct InstantMetrics {
+  /// max over graph edges (a_ij > 0 or a_ji > 0) of ||x_hat_i - x_hat_j|| (Eq. 30, first line)
+  /// [m]; 0 when the graph has no edge.
+  S max_formation_error = S(0);
+  /// max over graph edges of ||v_hat_i - v_hat_j|| (Eq. 30, second line) [m/s]; 0 without edges.
+  S max_velocity_error = S(0);
+  Separation<S> separation;  ///< closest pair now (distance +inf with fewer than 2 UAVs)
+  Clearance<S> clearance;    ///< closest UAV-obstacle now (distance +inf without obstacles)
+};
+
+/// Streaming metrics of a run (docs/metrics.md). Construct from the scenario (this allocates,
+/// once), then call observe() at every simulated time in increasing order: each call is O(n^2 +
+/// n m) (all UAV pairs, all UAV-obstacle pairs), allocates nothing and keeps O(n^2 + n m) state,
+/// whatever the length of the run. The queries are valid after any number of observations and
+/// refer to the run so far, as if it ended at the last observed time.
+///
+/// Every metric is defined from the states alone (positions, velocities, the scenario's offsets,
+/// expected velocities, targets, graph and obstacles), never from the algorithm that flew them.
+/// Obstacle distances are the exact closed-form signed distances of obstacles.hpp.
+template <class S>
+class FormationMetrics {
+ public:
+  FormationMetrics() = default;
+  explicit FormationMetrics(const Scenario<S>& sc)
+      : n_(sc.size()),
+        m_(sc.obstacles.size()),
+        params_(sc.metrics),
+        controller_(sc.controller),
+        encounter_distance_(sc.effective_encounter_distance()),
+        arrival_tolerance_(sc.stop.arrival_tolerance),
+        safety_distance_(sc.safety_distance) {
+    offsets_.resize(n_);
+    expected_velocity_.resize(n_);
+    targets_.resize(n_);
+    for (std::size_t k = 0; k < n_; ++k) {
+      offsets_[k] = sc.uavs[k].formation_offset;
+      expected_velocity_[k] = sc.uavs[k].expected_velocity;
+      targets_[k] = sc.uavs[k].target;
+    }
+    const auto ni = static_cast<Eigen::Index>(n_);
+    adjacency_ = MatrixX<S>::Zero(ni, ni);
+    expected_distance_ = MatrixX<S>::Zero(ni, ni);
+    const bool square = sc.adjacency.rows() == ni && sc.adjacency.cols() == ni;
+    if (square) adjacency_ = sc.adjacency;
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t j = 0; j < n_; ++j)
+        if (i != j && adjacency_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > S(0))
+          expected_distance_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+              sc.expected_distance_between(i, j);
+    const std::size_t pairs = n_ * (n_ > 0 ? n_ - 1 : 0) / 2;
+    linked_.reserve(pairs);
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t j = i + 1; j < n_; ++j) linked_.push_back(linked(i, j) ? 1 : 0);
+    pair_close_.assign(pairs, 0);
+    obstacle_inside_.assign(n_ * m_, 0);
+    stagnation_.assign(n_, StagnationRecord<S>{});
+    slow_since_.assign(n_, std::optional<S>{});
+    slow_position_.assign(n_, Vec3<S>::Zero());
+    obstacle_min_.assign(m_, ObstacleClearance<S>{});
+  }
+
+  // ---- per instant (pure: no history) -------------------------------------------------------
+
+  /// Eq. 30's errors over the graph edges, the closest pair and the closest UAV-obstacle now.
+  InstantMetrics<S> instant(Span<const AgentState<S>> states,
+                            Span<const Obstacle<S>> obstacles) const noexcept {
+    InstantMetrics<S> m;
+    const std::size_t n = states.size() < n_ ? states.size() : n_;
+    std::size_t p = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t j = i + 1; j < n_; ++j, ++p) {
+        if (i >= n || j >= n) continue;
+        const S d = (states[i].position - states[j].position).norm();
+        if (d < m.separation.distance)
+          m.separation = {d, static_cast<int>(i) + 1, static_cast<int>(j) + 1};
+        if (linked_[p]) edge_errors(i, j, states, m);
+      }
+    const std::size_t no = obstacles.size() < m_ ? obstacles.size() : m_;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t o = 0; o < no; ++o) {
+        const S d = closest_surface_point(obstacles[o], states[i].position).signed_distance;
+        if (d < m.clearance.distance)
+          m.clearance = {d, static_cast<int>(i) + 1, static_cast<int>(o)};
+      }
+    return m;
+  }
+
+  /// UAV pair (a, b) (0-based, a < b) now: distances, heights, Eq. 30's errors (Fig. 5).
+  PairMetrics<S> pair(std::size_t a, std::size_t b,
+                      Span<const AgentState<S>> states) const noexcept {
+    return pair_metrics(a, b, states[a], states[b], offsets_[a], offsets_[b],
+                        expected_velocity_[a], expected_velocity_[b], linked(a, b));
+  }
+
+  /// V(t) of Eq. 38 now (lyapunov_terms() with the scenario's graph, offsets and controller).
+  LyapunovTerms<S> lyapunov(Span<const AgentState<S>> states,
+                            Span<const Obstacle<S>> obstacles) const noexcept {
+    return lyapunov_terms(states, Span<const Vec3<S>>(targets_.data(), targets_.size()),
+                          Span<const Vec3<S>>(offsets_.data(), offsets_.size()),
+                          Span<const Vec3<S>>(expected_velocity_.data(), expected_velocity_.size()),
+                          adjacency_, expected_distance_, obstacles, controller_);
+  }
+
+  /// a_ab > 0 or a_ba > 0 (0-based ids).
+  bool linked(std::size_t a, std::size_t b) const noexcept {
+    const auto ia = static_cast<Eigen::Index>(a), ib = static_cast<Eigen::Index>(b);
+    return adjacency_(ia, ib) > S(0) || adjacency_(ib, ia) > S(0);
+  }
+
+  // ---- streaming ----------------------------------------------------------------------------
+
+  /// Takes the state at time t (t increasing from call to call): `states` in UAV order, the
+  /// obstacles at time t in scenario order.
+  void observe(S t, Span<const AgentState<S>> states,
+               Span<const Obstacle<S>> obstacles) noexcept {
+    if (observations_ == 0) first_time_ = t;
+    last_time_ = t;
+    ++observations_;
+    InstantMetrics<S> now;
+    const std::size_t n = states.size() < n_ ? states.size() : n_;
+
+    // UAV pairs: separation, collision episodes, Eq. 30 on the edges.
+    std::size_t p = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t j = i + 1; j < n_; ++j, ++p) {
+        if (i >= n || j >= n) continue;
+        const S d = (states[i].position - states[j].position).norm();
+        if (d < now.separation.distance)
+          now.separation = {d, static_cast<int>(i) + 1, static_cast<int>(j) + 1};
+        const unsigned char close = d < safety_distance_ ? 1 : 0;
+        if (close && !pair_close_[p]) enter(uav_uav_, t);
+        pair_close_[p] = close;
+        if (linked_[p]) edge_errors(i, j, states, now);
+      }
+    if (now.separation.distance < separation_.distance) {
+      separation_ = now.separation;
+      separation_time_ = t;
+    }
+
+    // UAV-obstacle pairs: clearance (overall and per obstacle), encounters, collision episodes.
+    const std::size_t no = obstacles.size() < m_ ? obstacles.size() : m_;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t o = 0; o < no; ++o) {
+        const S d = closest_surface_point(obstacles[o], states[i].position).signed_distance;
+        if (d < now.clearance.distance)
+          now.clearance = {d, static_cast<int>(i) + 1, static_cast<int>(o)};
+        if (d < obstacle_min_[o].distance) obstacle_min_[o] = {d, static_cast<int>(i) + 1, t};
+        if (d <= encounter_distance_) last_encounter_ = t;
+        const unsigned char inside = d <= S(0) ? 1 : 0;
+        unsigned char& was = obstacle_inside_[i * m_ + o];
+        if (inside && !was) enter(uav_obstacle_, t);
+        was = inside;
+      }
+    if (now.clearance.distance < clearance_.distance) {
+      clearance_ = now.clearance;
+      clearance_time_ = t;
+    }
+
+    // Start of the current stretch within tolerance (NaN counts as outside).
+    track(now.max_formation_error <= params_.formation_tolerance, formation_ok_since_, t);
+    track(now.max_velocity_error <= params_.velocity_tolerance, velocity_ok_since_, t);
+
+    // Stagnation: slow, away from the target, for stagnation_time.
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool slow = states[k].velocity.norm() < params_.stagnation_speed &&
+                        (states[k].position - targets_[k]).norm() > arrival_tolerance_;
+      if (!slow) {
+        slow_since_[k].reset();
+        continue;
+      }
+      if (!slow_since_[k]) {
+        slow_since_[k] = t;
+        slow_position_[k] = states[k].position;
+      }
+      if (!stagnation_[k].stagnated() &&
+          t - *slow_since_[k] + detail::time_slack(t) >= params_.stagnation_time)
+        stagnation_[k] = {slow_since_[k], slow_position_[k]};
+    }
+    current_ = now;
+  }
+
+  // ---- results (of the run so far) ----------------------------------------------------------
+
+  std::size_t observations() const noexcept { return observations_; }
+  S first_time() const noexcept { return first_time_; }
+  S last_time() const noexcept { return last_time_; }
+  /// The instant metrics of the last observe() (equal to instant() of that state).
+  const InstantMetrics<S>& current() const noexcept { return current_; }
+
+  /// Last observed time at which some UAV was within encounter_distance() of an obstacle surface
+  /// (signed distance <= encounter_distance()); empty if that never happened.
+  std::optional<S> last_obstacle_encounter() const noexcept { return last_encounter_; }
+
+  /// The earliest observed t >= last_obstacle_encounter() (>= the first observation without an
+  /// encounter) from which max_formation_error stays <= formation_tolerance at every observation
+  /// up to the last one, provided last_time() - t >= hold_time. Empty otherwise.
+  RecoveryTime<S> formation_recovery() const noexcept {
+    RecoveryTime<S> r;
+    const S lower = last_encounter_ ? *last_encounter_ : first_time_;
+    r.time = held_since(formation_ok_since_, lower);
+    if (r.time && last_encounter_) r.after_encounter = *r.time - *last_encounter_;
+    return r;
+  }
+
+  /// The earliest observed t from which max_velocity_error stays <= velocity_tolerance to the
+  /// last observation, provided last_time() - t >= hold_time. Empty otherwise.
+  std::optional<S> velocity_consensus_time() const noexcept {
+    return held_since(velocity_ok_since_, first_time_);
+  }
+
+  /// UAV k (0-based).
+  const StagnationRecord<S>& stagnation(std::size_t k) const noexcept { return stagnation_[k]; }
+  /// Entries of any UAV pair into distance < safety_distance (an entry: below now, not at the
+  /// previous observation; below at the first observation counts as an entry).
+  const EpisodeCount<S>& uav_uav_collisions() const noexcept { return uav_uav_; }
+  /// Entries of any (UAV, obstacle) pair into signed distance <= 0, counted the same way.
+  const EpisodeCount<S>& uav_obstacle_collisions() const noexcept { return uav_obstacle_; }
+
+  const Separation<S>& min_separation_seen() const noexcept { return separation_; }
+  S min_separation_time() const noexcept { return separation_time_; }
+  const Clearance<S>& min_clearance_seen() const noexcept { return clearance_; }
+  S min_clearance_time() const noexcept { return clearance_time_; }
+  /// Obstacle o (0-based, scenario order).
+  const ObstacleClearance<S>& obstacle_clearance(std::size_t o) const noexcept {
+    return obstacle_min_[o];
+  }
+
+  std::size_t size() const noexcept { return n_; }
+  std::size_t obstacle_count() const noexcept { return m_; }
+  const MetricParams<S>& params() const noexcept { return params_; }
+  S encounter_distance() const noexcept { return encounter_distance_; }
+  S arrival_tolerance() const noexcept { return arrival_tolerance_; }
+  S safety_distance() const noexcept { return safety_distance_; }
+
+ private:
+  void edge_errors(std::size_t i, std::size_t j, Span<const AgentState<S>> states,
+                   InstantMetrics<S>& m) const noexcept {
+    const S fe = ((states[i].position - offsets_[i]) - (states[j].position - offsets_[j])).norm();
+    const S ve = ((states[i].velocity - expected_velocity_[i]) -
+                  (states[j].velocity - expected_velocity_[j]))
+                     .norm();
+    if (!(fe <= m.max_formation_error)) m.max_formation_error = fe;  // NaN propagates
+    if (!(ve <= m.max_velocity_error)) m.max_velocity_error = ve;
+  }
+
+  static void enter(EpisodeCount<S>& e, S t) noexcept {
+    if (e.count++ == 0) e.first_time = t;
+  }
+
+  static void track(bool ok, std::optional<S>& since, S t) noexcept {
+    if (!ok)
+      since.reset();
+    else if (!since)
+      since = t;
+  }
+
+  std::optional<S> held_since(const std::optional<S>& since, S lower) const noexcept {
+    if (!since) return std::nullopt;
+    const S t = *since > lower ? *since : lower;
+    if (!(last_time_ - t + detail::time_slack(last_time_) >= params_.hold_time))
+      return std::nullopt;
+    return t;
+  }
+
+  // Configuration (set by the constructor).
+  std::size_t n_ = 0, m_ = 0;
+  MetricParams<S> params_;
+  ControllerParams<S> controller_;
+  S encounter_distance_ = S(0), arrival_tolerance_ = S(1), safety_distance_ = S(0);
+  std::vector<Vec3<S>> offsets_, expected_velocity_, targets_;
+  MatrixX<S> adjacency_, expected_distance_;
+  std::vector<unsigned char> linked_;  ///< per unordered pair i < j, in loop order
+
+  // State.
+  std::size_t observations_ = 0;
+  S first_time_ = S(0), last_time_ = S(0);
+  InstantMetrics<S> current_;
+  std::vector<unsigned char> pair_close_, obstacle_inside_;
+  std::vector<std::optional<S>> slow_since_;
+  std::vector<Vec3<S>> slow_position_;
+  std::vector<StagnationRecord<S>> stagnation_;
+  std::vector<ObstacleClearance<S>> obstacle_min_;
+  EpisodeCount<S> uav_uav_, uav_obstacle_;
+  Separation<S> separation_;
+  S separation_time_ = S(0);
+  Clearance<S> clearance_;
+  S clearance_time_ = S(0);
+  std::optional<S> last_encounter_, formation_ok_since_, velocity_ok_since_;
+};
 
 }  // namespace iapf

@@ -9,6 +9,7 @@
 #include "iapf/obstacles.hpp"
 #include "iapf/validation.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,26 @@ struct StopConditions {
   S arrival_speed = S(1);      ///< ... and slower than this [m/s]
   bool when_all_arrived = true;  ///< end the run once every UAV has arrived and stayed hold_time
   S hold_time = S(0);            ///< [s] how long every UAV must have stayed arrived
+};
+
+/// Thresholds of the run metrics (metrics.hpp, docs/metrics.md). They define what the metrics
+/// report, never how the UAVs fly. YAML section `metrics:`.
+template <class S>
+struct MetricParams {
+  /// false: the simulator skips FormationMetrics::observe() (O(n^2 + n m) per step) and the run
+  /// reports only arrival, separation, clearance and finiteness.
+  bool enabled = true;
+  /// [m] the formation is kept while the largest ||x_hat_i - x_hat_j|| over graph edges is <= this
+  S formation_tolerance = S(2);
+  /// [m/s] velocities agree while the largest ||v_hat_i - v_hat_j|| over graph edges is <= this
+  S velocity_tolerance = S(0.1);
+  /// [s] a recovery or consensus time counts only if the run went on at least this long after it
+  S hold_time = S(5);
+  S stagnation_speed = S(0.1);  ///< [m/s] slower than this, away from the target: stagnating
+  S stagnation_time = S(5);     ///< [s] ... continuously for at least this long: stagnated
+  /// [m] a UAV within this signed distance of an obstacle surface "encounters" it. Empty:
+  /// controller.repulsive.d_max (inside that obstacle's repulsive field, Eq. 16).
+  std::optional<S> encounter_distance;
 };
 
 template <class S>
@@ -51,10 +72,14 @@ struct Scenario {
   /// Minimum distance two UAVs may ever come to [m]: a check on the result, not a model parameter.
   S safety_distance = S(1);
   StopConditions<S> stop;
+  MetricParams<S> metrics;
 
   std::size_t size() const noexcept { return uavs.size(); }
   S effective_sensing_range() const noexcept {
     return sensing_range > S(0) ? sensing_range : controller.inter_uav.d_max;
+  }
+  S effective_encounter_distance() const noexcept {
+    return metrics.encounter_distance ? *metrics.encounter_distance : controller.repulsive.d_max;
   }
   S expected_distance_between(std::size_t i, std::size_t j) const {
     if (expected_distance.size() > 0) return expected_distance(i, j);
@@ -95,6 +120,13 @@ ConfigIssues validate(const Scenario<S>& sc) {
   c.non_negative("stop.hold_time", sc.stop.hold_time);
   if (!(sc.sensing_range >= S(0)) || !std::isfinite(sc.sensing_range))
     c.add("sensing.uav_range", "must be finite and >= 0 (0: controller.inter_uav.d_max)");
+  c.positive("metrics.formation_tolerance", sc.metrics.formation_tolerance);
+  c.positive("metrics.velocity_tolerance", sc.metrics.velocity_tolerance);
+  c.non_negative("metrics.hold_time", sc.metrics.hold_time);
+  c.positive("metrics.stagnation_speed", sc.metrics.stagnation_speed);
+  c.non_negative("metrics.stagnation_time", sc.metrics.stagnation_time);
+  if (sc.metrics.encounter_distance)
+    c.non_negative("metrics.encounter_distance", *sc.metrics.encounter_distance);
 
   for (std::size_t k = 0; k < n; ++k) {
     const std::string U = "uavs[" + std::to_string(k) + "].";
@@ -179,6 +211,26 @@ ConfigIssues validate(const Scenario<S>& sc) {
                          " m must be below controller.repulsive.d_min (" +
                          detail::format_value(sc.controller.repulsive.d_min) +
                          " m), or a UAV can cross the obstacle shell in one step");
+  // A target no UAV can arrive at: inside a static obstacle, or so deep in its +infinity shell
+  // (d_omin, A2-A4) that the closest reachable point is farther than stop.arrival_tolerance.
+  const S shell =
+      sc.controller.algorithm == Algorithm::classic_apf ? S(0) : sc.controller.repulsive.d_min;
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
+      if (sc.obstacles[o].moving) continue;
+      const S d = closest_surface_point(sc.obstacles[o].body, sc.uavs[k].target).signed_distance;
+      const std::string O = "obstacles[" + std::to_string(o) + "]";
+      if (d < S(0))
+        c.add("uavs[" + std::to_string(k) + "].target",
+              "lies inside " + O + " (signed distance " + detail::format_value(d) +
+                  " m): the UAV cannot arrive");
+      else if (d <= shell - sc.stop.arrival_tolerance)
+        c.add("uavs[" + std::to_string(k) + "].target",
+              "lies " + detail::format_value(d) + " m from " + O +
+                  ", inside its controller.repulsive.d_min (" + detail::format_value(shell) +
+                  " m) shell by more than stop.arrival_tolerance (" +
+                  detail::format_value(sc.stop.arrival_tolerance) + " m): the UAV cannot arrive");
+    }
   return out;
 }
 

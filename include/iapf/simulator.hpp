@@ -59,6 +59,7 @@ class Simulator {
     obstacles_.resize(sc_.obstacles.size());
     update_obstacles();
     stats_ = RunStatistics<S>(n, sc_.stop.arrival_tolerance, sc_.stop.arrival_speed);
+    metrics_ = FormationMetrics<S>(sc_);
     compute_controls();
     observe();
   }
@@ -84,6 +85,9 @@ class Simulator {
   /// Obstacles at the current time (moving ones at their current position and velocity).
   const std::vector<Obstacle<S>>& obstacles() const noexcept { return obstacles_; }
   const RunStatistics<S>& statistics() const noexcept { return stats_; }
+  /// Streaming run metrics (docs/metrics.md), observed at every step unless
+  /// scenario().metrics.enabled is false (then only its per-instant functions are meaningful).
+  const FormationMetrics<S>& metrics() const noexcept { return metrics_; }
   const Controller<S>& controller(std::size_t k) const noexcept { return controllers_[k]; }
 
   /// True when the run should end: duration reached, or every UAV arrived (if so configured).
@@ -131,9 +135,16 @@ class Simulator {
   }
 
   void observe() noexcept {
-    stats_.observe(time_, Span<const AgentState<S>>(states_.data(), states_.size()),
-                   Span<const Vec3<S>>(targets_.data(), targets_.size()),
-                   Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size()));
+    const Span<const AgentState<S>> states(states_.data(), states_.size());
+    const Span<const Vec3<S>> targets(targets_.data(), targets_.size());
+    const Span<const Obstacle<S>> obstacles(obstacles_.data(), obstacles_.size());
+    if (sc_.metrics.enabled) {  // one O(n^2 + n m) scan serves both accumulators
+      metrics_.observe(time_, states, obstacles);
+      stats_.observe(time_, states, targets, metrics_.current().separation,
+                     metrics_.current().clearance);
+    } else {
+      stats_.observe(time_, states, targets, obstacles);
+    }
   }
 
   Scenario<S> sc_;
@@ -145,6 +156,7 @@ class Simulator {
   std::vector<std::vector<SensedUav<S>>> sensed_;
   std::vector<Obstacle<S>> obstacles_;
   RunStatistics<S> stats_;
+  FormationMetrics<S> metrics_;
   std::size_t steps_ = 0;
   S time_ = S(0);
 };

@@ -68,6 +68,18 @@ void CsvFile::field(std::string_view text) {
   used_ += text.size();
 }
 
+void CsvFile::text(std::string_view text) {
+  if (text.size() >= buffer_.size()) {
+    flush();
+    if (file_ && !failed_ && std::fwrite(text.data(), 1, text.size(), file_) != text.size())
+      fail("cannot write " + temp_path_);
+    return;
+  }
+  reserve(text.size());
+  std::memcpy(buffer_.data() + used_, text.data(), text.size());
+  used_ += text.size();
+}
+
 void CsvFile::empty_field() {
   reserve(1);
   separator();

@@ -25,6 +25,30 @@
 //   height          [m], cylinders only; empty for other shapes
 // A static obstacle has a single row, at t = 0; a moving one a row at every recorded time.
 //
+// metrics.csv: one row per recorded time (the library's FormationMetrics::instant() and
+// lyapunov(); definitions in docs/metrics.md).
+//   t                   simulated time [s]
+//   max_formation_error max over graph edges of ||x_hat_i - x_hat_j|| (Eq. 30, first line) [m]
+//   max_velocity_error  max over graph edges of ||v_hat_i - v_hat_j|| (Eq. 30, second line) [m/s]
+//   min_separation      smallest distance between two UAVs now [m] (inf with one UAV)
+//   min_clearance       smallest signed distance UAV - obstacle surface now [m] (inf: no obstacle)
+//   lyapunov            V(t) of Eq. 38 = the sum of the four terms below (inf inside d_omin)
+//   lyapunov_kinetic    1/2 v_hat^T v_hat [m^2/s^2]
+//   lyapunov_consensus  1/2 gamma1 x_hat^T L x_hat
+//   lyapunov_repulsive  gamma3 sum_i sum_o U_uopi (Eq. 16)
+//   lyapunov_inter_uav  1/2 gamma3 sum_i sum_j U_uij (Eq. 21)
+//
+// pairs.csv: one row per unordered UAV pair (uav_a < uav_b) per recorded time (Fig. 5).
+//   t                          simulated time [s]
+//   uav_a, uav_b               UAV ids, 1-based
+//   linked                     1 when a_ab > 0 or a_ba > 0 (a graph edge), else 0
+//   distance                   ||x_a - x_b|| [m]
+//   expected_distance          ||x'_a - x'_b|| from the formation offsets [m]
+//   height_difference          z_a - z_b [m] (signed)
+//   expected_height_difference z'_a - z'_b [m]
+//   formation_error            ||x_hat_a - x_hat_b|| [m] (every pair, linked or not)
+//   velocity_error             ||v_hat_a - v_hat_b|| [m/s]
+//
 // Numbers are printed with 9 significant digits (like printf %.9g) via std::to_chars: ample for
 // positions to a micrometre at 1 km; non-finite values print as inf, -inf or nan.
 #pragma once
@@ -52,6 +76,8 @@ class CsvFile {
   void field(double v);
   void field(long long v);
   void field(std::string_view text);  ///< written as is: callers pass plain words
+  /// Raw text, no separator and no row accounting (for a non-CSV file such as summary.json).
+  void text(std::string_view text);
   void empty_field();
   void end_row();
   /// Writes a whole header line, e.g. "t,uav,x".

@@ -1,8 +1,8 @@
 // iapf_sim: YAML scenario in, CSV trajectories out, summary on stdout.
 //
 // Data flows one way: YAML -> iapf::Scenario (scenario_yaml) -> iapf::Simulator -> recorded
-// states (recorder, csv_writer) -> summary. This file holds the command line and the
-// orchestration; it computes no physics.
+// states and metrics (recorder, csv_writer) -> summary (summary, summary_json). This file holds the
+// command line and the orchestration; it computes no physics.
 //
 // Exit status: 0 run completed; 1 runtime failure (output cannot be written, internal error);
 // 2 bad command line or invalid scenario; 3 --check failed; 128 + signal when interrupted
@@ -27,6 +27,7 @@
 #include "scenario_yaml.hpp"
 #include "suggest.hpp"
 #include "summary.hpp"
+#include "summary_json.hpp"
 
 namespace {
 
@@ -41,8 +42,9 @@ constexpr int kExitCheckFailed = 3;
 constexpr const char* kUsage =
     R"(Usage: iapf_sim SCENARIO.yaml [options]
 
-Simulates the multi-UAV formation described by SCENARIO.yaml, writes DIR/trajectories.csv and
-DIR/obstacles.csv, and prints a summary on stdout.
+Simulates the multi-UAV formation described by SCENARIO.yaml, writes DIR/trajectories.csv,
+DIR/obstacles.csv, DIR/metrics.csv, DIR/pairs.csv and DIR/summary.json (docs/metrics.md), and
+prints a summary on stdout.
 
 Options:
   --out DIR              output directory, created with its parents (default: out/<scenario name>)
@@ -314,6 +316,7 @@ int run(int argc, char** argv) {
     report_removed(recorder.discard());
     return 128 + sig;
   }
+  recorder.write_summary(summary_json(*sim, opt.scenario));
   if (!recorder.commit()) {
     std::fprintf(stderr, "iapf_sim: error: %s; no output written\n", recorder.error().c_str());
     report_removed(recorder.discard());
@@ -330,6 +333,9 @@ int run(int argc, char** argv) {
   report.outputs.push_back(recorder.trajectories().final_path() +
                            rows(recorder.trajectories().rows()));
   report.outputs.push_back(recorder.obstacles().final_path() + rows(recorder.obstacles().rows()));
+  report.outputs.push_back(recorder.metrics().final_path() + rows(recorder.metrics().rows()));
+  report.outputs.push_back(recorder.pairs().final_path() + rows(recorder.pairs().rows()));
+  report.outputs.push_back(recorder.summary().final_path());
   print_summary(stdout, *sim, report, opt.check);
   std::fflush(stdout);
   if (opt.check && !check_failures(*sim).empty()) return kExitCheckFailed;

@@ -21,7 +21,10 @@ bool Recorder::open(const std::string& dir) {
   const std::filesystem::path d(dir);
   const std::string traj = (d / "trajectories.csv").string();
   const std::string obst = (d / "obstacles.csv").string();
-  for (const std::string& stale : {traj, obst}) {
+  const std::string metr = (d / "metrics.csv").string();
+  const std::string pair = (d / "pairs.csv").string();
+  const std::string summ = (d / "summary.json").string();
+  for (const std::string& stale : {traj, obst, metr, pair, summ}) {
     std::error_code ec;
     std::filesystem::remove(stale, ec);
     if (ec) {
@@ -29,9 +32,17 @@ bool Recorder::open(const std::string& dir) {
       return false;
     }
   }
-  if (!trajectories_.open(traj) || !obstacles_.open(obst)) return false;
+  if (!trajectories_.open(traj) || !obstacles_.open(obst) || !metrics_.open(metr) ||
+      !pairs_.open(pair) || !summary_.open(summ))
+    return false;
   trajectories_.header("t,uav,x,y,z,vx,vy,vz,ux,uy,uz,speed,dist_to_target,barrier");
   obstacles_.header("t,obstacle,type,x,y,z,vx,vy,vz,radius,height");
+  metrics_.header(
+      "t,max_formation_error,max_velocity_error,min_separation,min_clearance,lyapunov,"
+      "lyapunov_kinetic,lyapunov_consensus,lyapunov_repulsive,lyapunov_inter_uav");
+  pairs_.header(
+      "t,uav_a,uav_b,linked,distance,expected_distance,height_difference,"
+      "expected_height_difference,formation_error,velocity_error");
   return true;
 }
 
@@ -72,13 +83,58 @@ void Recorder::record(const Simulator<double>& sim) {
       f.empty_field();
     f.end_row();
   }
+
+  // Metrics: computed by the library (FormationMetrics), written here.
+  const FormationMetrics<double>& fm = sim.metrics();
+  const Span<const AgentState<double>> st(states.data(), states.size());
+  const Span<const Obstacle<double>> ob(now.data(), now.size());
+  const InstantMetrics<double> im = fm.instant(st, ob);
+  const LyapunovTerms<double> v = fm.lyapunov(st, ob);
+  {
+    CsvFile& f = metrics_;
+    f.field(t);
+    f.field(im.max_formation_error);
+    f.field(im.max_velocity_error);
+    f.field(im.separation.distance);
+    f.field(im.clearance.distance);
+    f.field(v.total());
+    f.field(v.kinetic);
+    f.field(v.consensus);
+    f.field(v.repulsive);
+    f.field(v.inter_uav);
+    f.end_row();
+  }
+  for (std::size_t a = 0; a < states.size(); ++a)
+    for (std::size_t b = a + 1; b < states.size(); ++b) {
+      const PairMetrics<double> p = fm.pair(a, b, st);
+      CsvFile& f = pairs_;
+      f.field(t);
+      f.field(static_cast<long long>(p.uav_a));
+      f.field(static_cast<long long>(p.uav_b));
+      f.field(static_cast<long long>(p.linked ? 1 : 0));
+      f.field(p.distance);
+      f.field(p.expected_distance);
+      f.field(p.height_difference);
+      f.field(p.expected_height_difference);
+      f.field(p.formation_error);
+      f.field(p.velocity_error);
+      f.end_row();
+    }
   ++records_;
+}
+
+void Recorder::write_summary(std::string_view json) { summary_.text(json); }
+
+bool Recorder::failed() const noexcept {
+  for (const CsvFile* f : files())
+    if (f->failed()) return true;
+  return false;
 }
 
 std::string Recorder::error() const {
   if (!error_.empty()) return error_;
-  if (trajectories_.failed()) return trajectories_.error();
-  if (obstacles_.failed()) return obstacles_.error();
+  for (const CsvFile* f : files())
+    if (f->failed()) return f->error();
   return "";
 }
 
@@ -87,12 +143,12 @@ bool Recorder::commit() {
     discard();
     return false;
   }
-  if (!obstacles_.commit()) {
-    trajectories_.discard();
-    return false;
-  }
-  if (!trajectories_.commit()) {
-    std::remove(obstacles_.final_path().c_str());  // both or neither
+  // trajectories.csv last: its presence means the run's output is complete.
+  const std::vector<CsvFile*> order = {&summary_, &pairs_, &metrics_, &obstacles_, &trajectories_};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (order[i]->commit()) continue;
+    for (std::size_t k = 0; k < i; ++k) std::remove(order[k]->final_path().c_str());  // all or none
+    for (std::size_t k = i + 1; k < order.size(); ++k) order[k]->discard();
     return false;
   }
   return true;
@@ -100,7 +156,7 @@ bool Recorder::commit() {
 
 std::vector<std::string> Recorder::discard() {
   std::vector<std::string> removed;
-  for (CsvFile* f : {&trajectories_, &obstacles_}) {
+  for (CsvFile* f : files()) {
     const std::string p = f->discard();
     if (!p.empty()) removed.push_back(p);
   }

@@ -1,11 +1,13 @@
-// Records a run into DIR/trajectories.csv and DIR/obstacles.csv (columns: csv_writer.hpp). Both
-// files are written as NAME.tmp and renamed together by commit(): after a failed or interrupted
-// run neither final file exists (open() also removes final files an earlier run left in DIR, so
-// a stale result can never be mistaken for this run's).
+// Records a run into DIR: trajectories.csv, obstacles.csv, metrics.csv and pairs.csv (columns:
+// csv_writer.hpp) at every recorded time, and summary.json once at the end (summary_json.hpp).
+// Every file is written as NAME.tmp and all are renamed together by commit(): after a failed or
+// interrupted run no final file exists (open() also removes final files an earlier run left in
+// DIR, so a stale result can never be mistaken for this run's).
 #pragma once
 
 #include <iapf/simulator.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "csv_writer.hpp"
@@ -16,24 +18,36 @@ const char* shape_name(ObstacleShape s) noexcept;
 
 class Recorder {
  public:
-  /// Creates both temporaries in `dir` (which must exist) and writes the headers. false: error().
+  /// Creates every temporary in `dir` (which must exist) and writes the headers. false: error().
   bool open(const std::string& dir);
   /// Appends the simulator's current state: one row per UAV; one per moving obstacle (static
-  /// obstacles only on the first call).
+  /// obstacles only on the first call); one metrics row; one row per UAV pair.
   void record(const Simulator<double>& sim);
-  bool failed() const noexcept { return trajectories_.failed() || obstacles_.failed(); }
+  /// Writes the whole of summary.json (to its temporary, renamed by commit()).
+  void write_summary(std::string_view json);
+  bool failed() const noexcept;
   std::string error() const;
-  /// Renames both temporaries, or neither. false: error(); nothing is left behind.
+  /// Renames every temporary, or none. false: error(); nothing is left behind.
   bool commit();
   /// Removes the temporaries; returns the paths removed.
   std::vector<std::string> discard();
 
   const CsvFile& trajectories() const noexcept { return trajectories_; }
   const CsvFile& obstacles() const noexcept { return obstacles_; }
+  const CsvFile& metrics() const noexcept { return metrics_; }
+  const CsvFile& pairs() const noexcept { return pairs_; }
+  const CsvFile& summary() const noexcept { return summary_; }
   std::size_t records() const noexcept { return records_; }
 
  private:
-  CsvFile trajectories_, obstacles_;
+  std::vector<CsvFile*> files() {
+    return {&trajectories_, &obstacles_, &metrics_, &pairs_, &summary_};
+  }
+  std::vector<const CsvFile*> files() const {
+    return {&trajectories_, &obstacles_, &metrics_, &pairs_, &summary_};
+  }
+
+  CsvFile trajectories_, obstacles_, metrics_, pairs_, summary_;
   std::string error_;
   std::size_t records_ = 0;
 };

@@ -85,9 +85,9 @@ class ScenarioConverter {
   }
 
   void convert(const YAML::Node& doc) {
-    static const std::vector<std::string> keys = {"name",      "algorithm", "time",    "stop",
-                                                  "safety",    "dynamics",  "sensing", "controller",
-                                                  "formation", "uavs",      "graph",   "obstacles"};
+    static const std::vector<std::string> keys = {
+        "name",       "algorithm", "time", "stop",  "safety",    "dynamics", "sensing",
+        "controller", "formation", "uavs", "graph", "obstacles", "metrics"};
     if (doc.IsDefined() && !doc.IsNull() && !doc.IsMap()) {
       r_.fail("",
               "a scenario file is a map of keys (name, time, uavs, graph, obstacles, ...), got " +
@@ -120,6 +120,7 @@ class ScenarioConverter {
     r_.number(r_.sub(root, "sensing", {"uav_range"}), "uav_range", sc_.sensing_range);
 
     convert_controller(root);
+    convert_metrics(root);
 
     const Map formation = r_.sub(root, "formation", {"target"});
     if (r_.has(formation, "target"))
@@ -201,6 +202,24 @@ class ScenarioConverter {
         m, "distance_backend",
         {{"closed_form", DistanceBackend::closed_form}, {"fcl", DistanceBackend::fcl}},
         c.distance_backend);
+  }
+
+  void convert_metrics(const Map& root) {
+    MetricParams<double>& p = sc_.metrics;
+    const Map m = r_.sub(root, "metrics",
+                         {"enabled", "formation_tolerance", "velocity_tolerance", "hold_time",
+                          "stagnation_speed", "stagnation_time", "encounter_distance"});
+    r_.boolean(m, "enabled", p.enabled);
+    r_.number(m, "formation_tolerance", p.formation_tolerance);
+    r_.number(m, "velocity_tolerance", p.velocity_tolerance);
+    r_.number(m, "hold_time", p.hold_time);
+    r_.number(m, "stagnation_speed", p.stagnation_speed);
+    r_.number(m, "stagnation_time", p.stagnation_time);
+    if (r_.has(m, "encounter_distance")) {  // absent: controller.repulsive.d_max
+      double d = 0;
+      if (r_.read_number(r_.get(m, "encounter_distance"), "metrics.encounter_distance", d))
+        p.encounter_distance = d;
+    }
   }
 
   void convert_uavs(const Map& root) {

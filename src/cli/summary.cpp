@@ -1,5 +1,6 @@
 #include "summary.hpp"
 
+#include <optional>
 #include <string>
 
 #include "recorder.hpp"
@@ -16,13 +17,80 @@ std::string fmt(const char* format, double v) {
 
 std::string stop_reason(const Simulator<double>& sim) {
   const Scenario<double>& sc = sim.scenario();
-  if (sim.time() + 0.5 * sc.dt >= sc.duration) return "time.duration reached";
+  if (stopped_by_duration(sim)) return "time.duration reached";
   if (sc.stop.hold_time > 0)
     return "all UAVs arrived and stayed " + fmt("%.6g", sc.stop.hold_time) + " s";
   return "all UAVs arrived";
 }
 
+std::string at_time(const std::optional<double>& t) {
+  return t ? "t = " + fmt("%.6g", *t) + " s" : "-";
+}
+
+std::string episodes(const EpisodeCount<double>& e) {
+  if (e.count == 0) return "none";
+  return std::to_string(e.count) + (e.count == 1 ? " episode" : " episodes") + ", first at " +
+         at_time(e.first_time);
+}
+
+void print_metrics(std::FILE* out, const Simulator<double>& sim) {
+  const Scenario<double>& sc = sim.scenario();
+  const FormationMetrics<double>& fm = sim.metrics();
+  const MetricParams<double>& p = sc.metrics;
+  std::fprintf(out, "collisions      UAV-UAV (closer than %.6g m): %s; UAV-obstacle: %s\n",
+               sc.safety_distance, episodes(fm.uav_uav_collisions()).c_str(),
+               episodes(fm.uav_obstacle_collisions()).c_str());
+  if (!sc.obstacles.empty()) {
+    std::fprintf(out, "per obstacle    min clearance [m]\n");
+    for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
+      const ObstacleClearance<double>& c = fm.obstacle_clearance(o);
+      const std::string name = "obstacles[" + std::to_string(o) + "] " +
+                               shape_name(sc.obstacles[o].body.shape) +
+                               (sc.obstacles[o].moving ? " (moving)" : "");
+      std::fprintf(out, "  %-30s %-10s UAV %d at t = %.6g s\n", name.c_str(),
+                   fmt("%.6g", c.distance).c_str(), c.uav, c.time);
+    }
+  }
+  const std::optional<double> enc = fm.last_obstacle_encounter();
+  if (sc.obstacles.empty())
+    std::fprintf(out, "last encounter  n/a (no obstacles)\n");
+  else if (enc)
+    std::fprintf(out,
+                 "last encounter  t = %.6g s (last time a UAV was within %.6g m of an obstacle)\n",
+                 *enc, fm.encounter_distance());
+  else
+    std::fprintf(out, "last encounter  none (no UAV came within %.6g m of an obstacle)\n",
+                 fm.encounter_distance());
+  const RecoveryTime<double> r = fm.formation_recovery();
+  if (r.time)
+    std::fprintf(
+        out, "formation       recovered at t = %.6g s%s (max edge error <= %.6g m to the end)\n",
+        *r.time,
+        r.after_encounter
+            ? (", " + fmt("%.6g", *r.after_encounter) + " s after the last encounter").c_str()
+            : "",
+        p.formation_tolerance);
+  else
+    std::fprintf(
+        out, "formation       not recovered (max edge error <= %.6g m for the last %.6g s: no)\n",
+        p.formation_tolerance, p.hold_time);
+  const std::optional<double> vc = fm.velocity_consensus_time();
+  if (vc)
+    std::fprintf(
+        out, "velocity        consensus from t = %.6g s (max edge error <= %.6g m/s to the end)\n",
+        *vc, p.velocity_tolerance);
+  else
+    std::fprintf(
+        out, "velocity        no consensus (max edge error <= %.6g m/s for the last %.6g s: no)\n",
+        p.velocity_tolerance, p.hold_time);
+}
+
 }  // namespace
+
+bool stopped_by_duration(const Simulator<double>& sim) {
+  const Scenario<double>& sc = sim.scenario();
+  return sim.time() + 0.5 * sc.dt >= sc.duration;
+}
 
 std::vector<std::string> check_failures(const Simulator<double>& sim) {
   std::vector<std::string> out;
@@ -57,12 +125,21 @@ void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport
     std::fprintf(out, "%s%s\n", i == 0 ? "output          " : "                ",
                  report.outputs[i].c_str());
 
-  std::fprintf(out, "\n  uav  arrived  at [s]     final distance to target [m]\n");
+  const bool metrics = sc.metrics.enabled;
+  std::fprintf(out, "\n  uav  arrived  at [s]     final distance to target [m]  stagnated\n");
   for (std::size_t k = 0; k < sc.size(); ++k) {
     const double at = st.arrival_time(k);
     const double d = (sim.states()[k].position - sc.uavs[k].target).norm();
-    std::fprintf(out, "  %3zu  %-7s  %-9s  %.6g\n", k + 1, at >= 0 ? "yes" : "no",
-                 at >= 0 ? fmt("%.6g", at).c_str() : "-", d);
+    std::string stag = "-";
+    if (metrics) {
+      const StagnationRecord<double>& s = sim.metrics().stagnation(k);
+      stag = s.stagnated() ? "yes, from t = " + fmt("%.6g", *s.start_time) + " s at (" +
+                                 fmt("%.6g", s.position.x()) + ", " + fmt("%.6g", s.position.y()) +
+                                 ", " + fmt("%.6g", s.position.z()) + ")"
+                           : "no";
+    }
+    std::fprintf(out, "  %3zu  %-7s  %-9s  %-28s  %s\n", k + 1, at >= 0 ? "yes" : "no",
+                 at >= 0 ? fmt("%.6g", at).c_str() : "-", fmt("%.6g", d).c_str(), stag.c_str());
   }
   std::fputc('\n', out);
 
@@ -85,6 +162,10 @@ void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport
                  cl.distance, cl.uav, o, shape_name(sc.obstacles[o].body.shape),
                  st.min_clearance_time(), cl.distance > 0 ? "ok" : "COLLISION");
   }
+  if (metrics)
+    print_metrics(out, sim);
+  else
+    std::fprintf(out, "metrics         disabled (metrics.enabled: false)\n");
   std::fprintf(out, "NaN/Inf         %s\n", st.all_finite_seen() ? "none" : "FOUND");
   if (check_requested) {
     const std::vector<std::string> f = check_failures(sim);

@@ -1,5 +1,6 @@
-// The end-of-run report on stdout and the --check verdict. Reads RunStatistics (which the
-// simulator accumulates over every step, not only the recorded ones); computes no physics.
+// The end-of-run report on stdout and the --check verdict. Reads RunStatistics and
+// FormationMetrics (which the simulator accumulates over every step, not only the recorded ones);
+// computes no physics.
 #pragma once
 
 #include <cstdio>
@@ -14,6 +15,9 @@ struct RunReport {
   double wall_seconds = 0;
   std::vector<std::string> outputs;  ///< "DIR/trajectories.csv (N rows)", ...
 };
+
+/// True when the run ended because time.duration was reached (else: every UAV arrived).
+bool stopped_by_duration(const Simulator<double>& sim);
 
 /// What --check requires: every UAV arrived (and is still there), min separation >=
 /// safety.uav_separation, min obstacle clearance > 0, no NaN/Inf. Empty: passed.

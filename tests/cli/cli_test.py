@@ -5,6 +5,9 @@
   cli_test.py version   EXE VERSION_HPP
   cli_test.py usage     EXE SCENARIO
   cli_test.py run       EXE SCENARIO OUT [checks...] [-- iapf_sim args...]
+                        (every run also checks metrics.csv, pairs.csv and summary.json against
+                        each other, trajectories.csv and the terminal summary; when every step
+                        was recorded it recomputes the streaming metrics from the CSV files)
   cli_test.py invalid   EXE OUT_ROOT FIXTURE.yaml...
   cli_test.py unwritable EXE SCENARIO TMP_DIR
   cli_test.py sigint    EXE SCENARIO OUT
@@ -19,6 +22,7 @@ Invalid fixtures (tests/cli/invalid/*.yaml) carry their expectations in comment 
 """
 
 import csv
+import json
 import math
 import os
 import re
@@ -30,6 +34,21 @@ import time
 
 TRAJ_HEADER = "t,uav,x,y,z,vx,vy,vz,ux,uy,uz,speed,dist_to_target,barrier"
 OBST_HEADER = "t,obstacle,type,x,y,z,vx,vy,vz,radius,height"
+METRICS_HEADER = ("t,max_formation_error,max_velocity_error,min_separation,min_clearance,lyapunov,"
+                  "lyapunov_kinetic,lyapunov_consensus,lyapunov_repulsive,lyapunov_inter_uav")
+PAIRS_HEADER = ("t,uav_a,uav_b,linked,distance,expected_distance,height_difference,"
+                "expected_height_difference,formation_error,velocity_error")
+SUMMARY_KEYS = ["scenario", "file", "algorithm", "algorithm_name", "dt", "duration",
+                "simulated_time", "steps", "stopped_because", "thresholds", "uavs", "collisions",
+                "min_separation", "min_clearance", "obstacles", "last_obstacle_encounter",
+                "formation_recovery", "velocity_consensus_time", "all_finite", "metrics_enabled",
+                "check"]
+THRESHOLD_KEYS = ["arrival_tolerance", "arrival_speed", "safety_distance", "formation_tolerance",
+                  "velocity_tolerance", "hold_time", "stagnation_speed", "stagnation_time",
+                  "encounter_distance"]
+UAV_KEYS = ["id", "arrived", "arrival_time", "final_distance", "stagnated", "stagnation_time",
+            "stagnation_position"]
+OBSTACLE_KEYS = ["obstacle", "type", "moving", "min_clearance", "uav", "time"]
 
 failures = []
 
@@ -190,6 +209,364 @@ def check_outputs(out_dir, stdout, opts):
     m = re.search(r"obstacles\.csv \((\d+) rows?\)", stdout)
     if check(m is not None, "summary lacks the obstacles.csv row count"):
         check(int(m.group(1)) == len(orows), "summary says %s obstacle rows, the file has %d" % (m.group(1), len(orows)))
+    check_metrics_outputs(out_dir, stdout, n, rows, times)
+
+
+# ---------------------------------------------------------------------------------------------
+# metrics.csv, pairs.csv, summary.json
+
+def close(a, b, rel=1e-8, abs_tol=1e-9):
+    """a == b within the rounding of the printed numbers (inf == inf)."""
+    if a is None or b is None:
+        return a is b
+    if math.isinf(a) or math.isinf(b):
+        return a == b
+    return abs(a - b) <= rel * max(abs(a), abs(b)) + abs_tol
+
+
+def close6(a, b):
+    """A JSON number against the terminal summary's %.6g."""
+    return close(a, b, rel=1e-5, abs_tol=1e-9)
+
+
+def csv_number(text, where):
+    """Like number(), but inf is allowed (min_separation with one UAV, V inside d_omin)."""
+    try:
+        v = float(text)
+    except ValueError:
+        check(False, "%s: %r is not a number" % (where, text))
+        return float("nan")
+    check(not math.isnan(v), "%s: NaN" % where)
+    return v
+
+
+def final_stretch(ts, ok, lower, last, hold):
+    """The earliest t >= lower from which ok holds at every sample to the end, if last - t >= hold."""
+    start = None
+    for t, good in zip(ts, ok):
+        if not good:
+            start = None
+        elif start is None:
+            start = t
+    if start is None:
+        return None
+    t = max(start, lower)
+    return t if last - t >= hold - 1e-9 else None
+
+
+def near(v, threshold):
+    return abs(v - threshold) <= 1e-7 * max(1.0, abs(threshold))
+
+
+def parse_terminal(stdout):
+    out = {"uavs": {}}
+    table = False
+    for line in stdout.splitlines():
+        if line.startswith("  uav  arrived"):
+            table = True
+            continue
+        if table:
+            m = re.match(r"^\s+(\d+)\s+(yes|no)\s+(\S+)\s+(\S+)\s+(.*)$", line)
+            if m:
+                out["uavs"][int(m.group(1))] = m.groups()[1:]
+                continue
+            table = False
+        m = re.match(r"^min separation  (\S+) m, UAV (\d+) and UAV (\d+) at t = (\S+) s", line)
+        if m:
+            out["min_separation"] = (float(m.group(1)), int(m.group(2)), int(m.group(3)), float(m.group(4)))
+        m = re.match(r"^min clearance   (\S+) m, UAV (\d+) to obstacles\[(\d+)\] \((\w+)\) at t = (\S+) s", line)
+        if m:
+            out["min_clearance"] = (float(m.group(1)), int(m.group(2)), int(m.group(3)), m.group(4), float(m.group(5)))
+        m = re.match(r"^collisions      UAV-UAV \(closer than \S+ m\): (.*); UAV-obstacle: (.*)$", line)
+        if m:
+            out["collisions"] = (m.group(1), m.group(2))
+        m = re.match(r"^  obstacles\[(\d+)\] \w+( \(moving\))?\s+(\S+)\s+UAV (\d+) at t = (\S+) s$", line)
+        if m:
+            out.setdefault("obstacles", {})[int(m.group(1))] = (
+                m.group(2) is not None, float(m.group(3)), int(m.group(4)), float(m.group(5)))
+        if line.startswith("last encounter  "):
+            m = re.match(r"^last encounter  t = (\S+) s", line)
+            out["last_encounter"] = float(m.group(1)) if m else None
+        if line.startswith("formation       "):
+            m = re.match(r"^formation       recovered at t = (\S+) s(, (\S+) s after the last encounter)?", line)
+            out["recovery"] = (float(m.group(1)), float(m.group(3)) if m.group(3) else None) if m else None
+        if line.startswith("velocity        "):
+            m = re.match(r"^velocity        consensus from t = (\S+) s", line)
+            out["consensus"] = float(m.group(1)) if m else None
+        if line.startswith("check           "):
+            out["check"] = line[16:].startswith("passed")
+        if line.startswith("NaN/Inf         "):
+            out["finite"] = line[16:] == "none"
+    return out
+
+
+def episodes_text(e):
+    if e["count"] == 0:
+        return "none"
+    return "%d episode%s, first at t = %s s" % (e["count"], "" if e["count"] == 1 else "s", "%.6g" % e["first_time"])
+
+
+def check_metrics_outputs(out_dir, stdout, n, traj, times):
+    paths = {k: os.path.join(out_dir, k) for k in ("metrics.csv", "pairs.csv", "summary.json")}
+    for k, p in paths.items():
+        if not check(os.path.isfile(p), "missing %s" % p):
+            return
+    # metrics.csv: one row per recorded time, the same times as trajectories.csv.
+    mrows = read_csv(paths["metrics.csv"], METRICS_HEADER)
+    check(len(mrows) == len(times), "metrics.csv: %d rows, expected one per recorded time (%d)" % (len(mrows), len(times)))
+    met = []
+    for i, r in enumerate(mrows):
+        where = "metrics.csv row %d" % (i + 2)
+        if not check(len(r) == 10, "%s: %d fields, expected 10" % (where, len(r))):
+            return
+        v = [csv_number(x, where) for x in r]
+        met.append(v)
+        if i < len(times):
+            check(v[0] == times[i], "%s: t %s, trajectories.csv has %g" % (where, r[0], times[i]))
+        check(v[1] >= 0 and v[2] >= 0, "%s: negative error" % where)
+        if n < 2:
+            check(r[3] == "inf", "%s: min_separation %r with one UAV, expected inf" % (where, r[3]))
+        if all(math.isfinite(x) for x in v[6:10]):
+            check(close(v[5], sum(v[6:10]), rel=1e-7), "%s: lyapunov %s != sum of its terms" % (where, r[5]))
+    m = re.search(r"metrics\.csv \((\d+) rows?\)", stdout)
+    if check(m is not None, "summary lacks the metrics.csv row count"):
+        check(int(m.group(1)) == len(mrows), "summary says %s metrics rows, the file has %d" % (m.group(1), len(mrows)))
+
+    # pairs.csv: every pair a < b at every recorded time, consistent with trajectories.csv.
+    prows = read_csv(paths["pairs.csv"], PAIRS_HEADER)
+    pairs = [(a, b) for a in range(1, n + 1) for b in range(a + 1, n + 1)]
+    check(len(prows) == len(pairs) * len(times), "pairs.csv: %d rows, expected %d pairs x %d times" % (len(prows), len(pairs), len(times)))
+    m = re.search(r"pairs\.csv \((\d+) rows?\)", stdout)
+    if check(m is not None, "summary lacks the pairs.csv row count"):
+        check(int(m.group(1)) == len(prows), "summary says %s pair rows, the file has %d" % (m.group(1), len(prows)))
+    pos = {}
+    for r in traj:
+        if len(r) == 14:
+            pos[(float(r[0]), int(r[1]))] = [float(x) for x in r[2:5]]
+    by_time = {}
+    pv = []  # pairs.csv as numbers
+    for i, r in enumerate(prows):
+        where = "pairs.csv row %d" % (i + 2)
+        if not check(len(r) == 10, "%s: %d fields, expected 10" % (where, len(r))):
+            return
+        v = [number(x, where) for x in r]
+        k = i // max(1, len(pairs))
+        a, b = pairs[i % len(pairs)]
+        check((int(v[1]), int(v[2])) == (a, b), "%s: pair (%s, %s), expected (%d, %d)" % (where, r[1], r[2], a, b))
+        check(k < len(times) and v[0] == times[k], "%s: t %s is not recorded time %d" % (where, r[0], k))
+        check(r[3] in ("0", "1"), "%s: linked %r" % (where, r[3]))
+        pa, pb = pos.get((v[0], a)), pos.get((v[0], b))
+        if check(pa is not None and pb is not None, "%s: no trajectories.csv rows at t = %s" % (where, r[0])):
+            d = math.dist(pa, pb)
+            check(close(v[4], d, rel=1e-6, abs_tol=1e-5), "%s: distance %s, trajectories.csv gives %.9g" % (where, r[4], d))
+            check(close(v[6], pa[2] - pb[2], rel=1e-6, abs_tol=1e-5), "%s: height_difference %s != z_a - z_b" % (where, r[6]))
+        by_time.setdefault(v[0], []).append(v)
+        pv.append(v)
+    for i, v in enumerate(met):
+        rows_t = by_time.get(v[0], [])
+        if n >= 2 and rows_t:
+            check(close(v[3], min(r[4] for r in rows_t)),
+                  "metrics.csv t = %g: min_separation %g is not the smallest pairs.csv distance" % (v[0], v[3]))
+        linked = [r for r in rows_t if r[3] == 1]
+        want_f = max((r[8] for r in linked), default=0.0)
+        want_v = max((r[9] for r in linked), default=0.0)
+        check(close(v[1], want_f), "metrics.csv t = %g: max_formation_error %g, linked pairs give %g" % (v[0], v[1], want_f))
+        check(close(v[2], want_v), "metrics.csv t = %g: max_velocity_error %g, linked pairs give %g" % (v[0], v[2], want_v))
+
+    # summary.json: parses, has exactly the documented keys.
+    try:
+        with open(paths["summary.json"]) as f:
+            js = json.load(f)
+    except ValueError as e:
+        check(False, "summary.json does not parse: %s" % e)
+        return
+    check(list(js.keys()) == SUMMARY_KEYS, "summary.json keys %s, expected %s" % (list(js.keys()), SUMMARY_KEYS))
+    if not all(k in js for k in SUMMARY_KEYS):
+        return
+    check(list(js["thresholds"].keys()) == THRESHOLD_KEYS, "summary.json thresholds keys %s" % list(js["thresholds"]))
+    check(len(js["uavs"]) == n, "summary.json: %d uavs, expected %d" % (len(js["uavs"]), n))
+    for u in js["uavs"]:
+        check(list(u.keys()) == UAV_KEYS, "summary.json uav keys %s" % list(u.keys()))
+    for o in js["obstacles"]:
+        check(list(o.keys()) == OBSTACLE_KEYS, "summary.json obstacle keys %s" % list(o.keys()))
+    check(js["stopped_because"] in ("all_arrived", "duration"), "stopped_because %r" % js["stopped_because"])
+
+    # ... agrees with the terminal summary.
+    term = parse_terminal(stdout)
+    m = re.search(r"simulated\s+(\S+) s of (\S+) s, (\d+) steps of (\S+) s \(stopped: ([^)]*)\)", stdout)
+    if check(m is not None, "summary lacks the 'simulated' line"):
+        check(close6(js["simulated_time"], float(m.group(1))), "simulated_time %r vs terminal %s" % (js["simulated_time"], m.group(1)))
+        check(js["steps"] == int(m.group(3)), "steps %r vs terminal %s" % (js["steps"], m.group(3)))
+        check(close6(js["dt"], float(m.group(4))), "dt %r vs terminal %s" % (js["dt"], m.group(4)))
+        check((js["stopped_because"] == "duration") == ("duration" in m.group(5)),
+              "stopped_because %r vs terminal %r" % (js["stopped_because"], m.group(5)))
+    check(times and close(js["simulated_time"], times[-1], rel=1e-8), "simulated_time is not the last recorded time")
+    m = re.search(r"^algorithm       (A\d): (.*)$", stdout, re.M)
+    if check(m is not None, "summary lacks the algorithm line"):
+        check(js["algorithm"] == m.group(1) and js["algorithm_name"] == m.group(2),
+              "algorithm %r/%r vs terminal %r" % (js["algorithm"], js["algorithm_name"], m.group(0)))
+    for u in js["uavs"]:
+        t = term["uavs"].get(u["id"])
+        if not check(t is not None, "terminal table lacks UAV %d" % u["id"]):
+            continue
+        arrived, at, dist, stag = t
+        check(u["arrived"] == (arrived == "yes"), "UAV %d arrived %r vs terminal %r" % (u["id"], u["arrived"], arrived))
+        check((u["arrival_time"] is None) == (at == "-") and (at == "-" or close6(u["arrival_time"], float(at))),
+              "UAV %d arrival_time %r vs terminal %r" % (u["id"], u["arrival_time"], at))
+        check(close6(u["final_distance"], float(dist)), "UAV %d final_distance %r vs terminal %s" % (u["id"], u["final_distance"], dist))
+        if js["metrics_enabled"]:
+            check(u["stagnated"] == stag.startswith("yes"), "UAV %d stagnated %r vs terminal %r" % (u["id"], u["stagnated"], stag))
+            if u["stagnated"]:
+                mm = re.match(r"yes, from t = (\S+) s", stag)
+                check(mm and close6(u["stagnation_time"], float(mm.group(1))), "UAV %d stagnation_time vs %r" % (u["id"], stag))
+                check(len(u["stagnation_position"]) == 3, "UAV %d stagnation_position %r" % (u["id"], u["stagnation_position"]))
+            else:
+                check(u["stagnation_time"] is None and u["stagnation_position"] is None, "UAV %d: stagnation fields without stagnation" % u["id"])
+    sep = js["min_separation"]
+    if n < 2:
+        check(sep["distance"] is None and sep["uav_a"] is None, "min_separation %r with one UAV" % sep)
+    elif check("min_separation" in term, "terminal summary lacks min separation"):
+        d, a, b, t = term["min_separation"]
+        check(close6(sep["distance"], d) and (sep["uav_a"], sep["uav_b"]) == (a, b) and close6(sep["time"], t),
+              "min_separation %r vs terminal %r" % (sep, term["min_separation"]))
+    cl = js["min_clearance"]
+    if not js["obstacles"]:
+        check(cl["distance"] is None, "min_clearance %r without obstacles" % cl)
+    elif check("min_clearance" in term, "terminal summary lacks min clearance"):
+        d, u, o, ty, t = term["min_clearance"]
+        check(close6(cl["distance"], d) and cl["uav"] == u and cl["obstacle"] == o and cl["type"] == ty
+              and close6(cl["time"], t), "min_clearance %r vs terminal %r" % (cl, term["min_clearance"]))
+    check(js["all_finite"] == term.get("finite"), "all_finite %r vs terminal" % js["all_finite"])
+    check(js["check"]["passed"] == (not js["check"]["failures"]), "check.passed disagrees with check.failures")
+    if "check" in term:
+        check(js["check"]["passed"] == term["check"], "check.passed %r vs terminal" % js["check"]["passed"])
+    if not js["metrics_enabled"]:
+        check("metrics         disabled" in stdout, "metrics disabled, but the terminal does not say so")
+        for k in ("last_obstacle_encounter", "velocity_consensus_time"):
+            check(js[k] is None, "%s %r with metrics disabled" % (k, js[k]))
+        return
+    col = term.get("collisions")
+    if check(col is not None, "terminal summary lacks the collisions line"):
+        check(col == (episodes_text(js["collisions"]["uav_uav"]), episodes_text(js["collisions"]["uav_obstacle"])),
+              "collisions %r vs terminal %r" % (js["collisions"], col))
+    for o in js["obstacles"]:
+        t = term.get("obstacles", {}).get(o["obstacle"])
+        if check(t is not None, "terminal summary lacks obstacles[%d]" % o["obstacle"]):
+            check(t[0] == o["moving"] and close6(o["min_clearance"], t[1]) and o["uav"] == t[2] and close6(o["time"], t[3]),
+                  "obstacles[%d] %r vs terminal %r" % (o["obstacle"], o, t))
+    if js["obstacles"]:
+        check(close(cl["distance"], min(o["min_clearance"] for o in js["obstacles"])),
+              "min_clearance is not the smallest per-obstacle clearance")
+    enc = js["last_obstacle_encounter"]
+    check(close6(enc, term.get("last_encounter")) if enc is not None else term.get("last_encounter") is None,
+          "last_obstacle_encounter %r vs terminal %r" % (enc, term.get("last_encounter")))
+    rec = js["formation_recovery"]
+    tr = term.get("recovery")
+    check((rec["time"] is None) == (tr is None) and (tr is None or (close6(rec["time"], tr[0]) and
+          ((rec["after_encounter"] is None) == (tr[1] is None)) and (tr[1] is None or close6(rec["after_encounter"], tr[1])))),
+          "formation_recovery %r vs terminal %r" % (rec, tr))
+    if rec["time"] is not None and enc is not None:
+        check(close(rec["after_encounter"], rec["time"] - enc), "after_encounter is not time - last encounter")
+    vc = js["velocity_consensus_time"]
+    check((vc is None) == (term.get("consensus") is None) and (vc is None or close6(vc, term["consensus"])),
+          "velocity_consensus_time %r vs terminal %r" % (vc, term.get("consensus")))
+
+    # ... agrees with the CSV files: exactly when every step was recorded, as a bound otherwise.
+    th = js["thresholds"]
+    ts = [v[0] for v in met]
+    every_step = js["steps"] + 1 == len(times)
+    if n >= 2 and pv:
+        csv_min = min(r[4] for r in pv)
+        if every_step:
+            check(close(sep["distance"], csv_min), "min_separation %r, pairs.csv minimum %r" % (sep["distance"], csv_min))
+            at = [r for r in pv if r[0] == sep["time"] and (int(r[1]), int(r[2])) == (sep["uav_a"], sep["uav_b"])]
+            check(at and close(at[0][4], sep["distance"]), "pairs.csv has no row for min_separation %r" % sep)
+        else:
+            check(sep["distance"] <= csv_min * (1 + 1e-8), "min_separation %r above a recorded distance %r" % (sep["distance"], csv_min))
+    if js["obstacles"] and met:
+        csv_min = min(v[4] for v in met)
+        if every_step:
+            check(close(cl["distance"], csv_min), "min_clearance %r, metrics.csv minimum %r" % (cl["distance"], csv_min))
+        else:
+            check(cl["distance"] <= csv_min + 1e-6 * abs(csv_min), "min_clearance %r above a recorded one %r" % (cl["distance"], csv_min))
+    if not every_step:
+        if enc is None:
+            check(all(v[4] > th["encounter_distance"] for v in met), "no encounter, but metrics.csv has one")
+        return
+    if any(near(v[4], th["encounter_distance"]) for v in met):
+        pass  # rounding could move the boundary
+    else:
+        hits = [v[0] for v in met if v[4] <= th["encounter_distance"]]
+        want = hits[-1] if hits else None
+        check(close(enc, want) if want is not None else enc is None,
+              "last_obstacle_encounter %r, metrics.csv gives %r" % (enc, want))
+    last = ts[-1]
+    if not any(near(v[1], th["formation_tolerance"]) for v in met):
+        want = final_stretch(ts, [v[1] <= th["formation_tolerance"] for v in met],
+                             enc if enc is not None else ts[0], last, th["hold_time"])
+        check(close(rec["time"], want) if want is not None else rec["time"] is None,
+              "formation_recovery.time %r, metrics.csv gives %r" % (rec["time"], want))
+    if not any(near(v[2], th["velocity_tolerance"]) for v in met):
+        want = final_stretch(ts, [v[2] <= th["velocity_tolerance"] for v in met], ts[0], last, th["hold_time"])
+        check(close(vc, want) if want is not None else vc is None,
+              "velocity_consensus_time %r, metrics.csv gives %r" % (vc, want))
+    # Collision episodes between UAVs, from pairs.csv.
+    if not any(near(r[4], th["safety_distance"]) for r in pv):
+        entries, first, inside = 0, None, set()
+        for r in pv:
+            key = (int(r[1]), int(r[2]))
+            if r[4] < th["safety_distance"]:
+                if key not in inside:
+                    entries += 1
+                    first = r[0] if first is None else first
+                    inside.add(key)
+            else:
+                inside.discard(key)
+        check(js["collisions"]["uav_uav"] == {"count": entries, "first_time": first},
+              "collisions.uav_uav %r, pairs.csv gives %d, first %r" % (js["collisions"]["uav_uav"], entries, first))
+    if js["obstacles"]:
+        check((js["collisions"]["uav_obstacle"]["count"] == 0) == all(v[4] > 0 for v in met),
+              "collisions.uav_obstacle %r disagrees with metrics.csv min_clearance" % js["collisions"]["uav_obstacle"])
+    # Stagnation, from trajectories.csv speed and dist_to_target.
+    for u in js["uavs"]:
+        series = [(float(r[0]), float(r[11]), float(r[12]), r[2:5]) for r in traj if len(r) == 14 and int(r[1]) == u["id"]]
+        if any(near(s[1], th["stagnation_speed"]) or near(s[2], th["arrival_tolerance"]) for s in series):
+            continue
+        start, found = None, None
+        for t, speed, dist, p in series:
+            if speed < th["stagnation_speed"] and dist > th["arrival_tolerance"]:
+                if start is None:
+                    start = (t, p)
+                if t - start[0] >= th["stagnation_time"] - 1e-9:
+                    found = start
+                    break
+            else:
+                start = None
+        check(u["stagnated"] == (found is not None), "UAV %d stagnated %r, trajectories.csv says %r" % (u["id"], u["stagnated"], found))
+        if found and u["stagnated"]:
+            check(close(u["stagnation_time"], found[0]), "UAV %d stagnation_time %r, trajectories.csv %r" % (u["id"], u["stagnation_time"], found[0]))
+            check(all(close(a, float(b), rel=1e-7, abs_tol=1e-6) for a, b in zip(u["stagnation_position"], found[1])),
+                  "UAV %d stagnation_position %r, trajectories.csv %r" % (u["id"], u["stagnation_position"], found[1]))
+
+
+def check_json_value(path, spec):
+    """--json KEY.PATH=VALUE: summary.json at KEY.PATH (a.b[0].c) equals json.loads(VALUE);
+    VALUE may also be "number" (any number) or "~X" (X within 1e-6 relative)."""
+    key, _, want = spec.partition("=")
+    try:
+        with open(path) as f:
+            node = json.load(f)
+        for part in re.findall(r"[^.\[\]]+|\[\d+\]", key):
+            node = node[int(part[1:-1])] if part.startswith("[") else node[part]
+    except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+        check(False, "summary.json: cannot read %s: %r" % (key, e))
+        return
+    if want == "number":
+        check(isinstance(node, (int, float)) and not isinstance(node, bool), "summary.json %s = %r, expected a number" % (key, node))
+    elif want.startswith("~"):
+        check(isinstance(node, (int, float)) and close(node, float(want[1:]), rel=1e-6), "summary.json %s = %r, expected ~%s" % (key, node, want[1:]))
+    else:
+        check(node == json.loads(want), "summary.json %s = %r, expected %s" % (key, node, want))
 
 
 def cmd_run(exe, scenario, out_dir, rest):
@@ -216,6 +593,8 @@ def cmd_run(exe, scenario, out_dir, rest):
             opts["stdout"].append(next(it))
         elif a == "--stderr":
             opts["stderr"].append(next(it))
+        elif a == "--json":
+            opts.setdefault("json", []).append(next(it))
         else:
             check(False, "cli_test.py run: unknown check " + a)
             finish()
@@ -231,6 +610,8 @@ def cmd_run(exe, scenario, out_dir, rest):
     if rc in (0, 3):
         check("NaN/Inf         none" in out, "summary lacks 'NaN/Inf none'%s" % show(rc, out, err))
         check_outputs(out_dir, out, opts)
+        for spec in opts.get("json", []):
+            check_json_value(os.path.join(out_dir, "summary.json"), spec)
 
 
 # ---------------------------------------------------------------------------------------------

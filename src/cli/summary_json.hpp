@@ -1,0 +1,13 @@
+// DIR/summary.json: the end-of-run summary as one JSON document (format: docs/metrics.md). Reads
+// RunStatistics and FormationMetrics; computes no physics.
+#pragma once
+
+#include <iapf/simulator.hpp>
+#include <string>
+
+namespace iapf::cli {
+
+/// `scenario_file`: the path as given on the command line.
+std::string summary_json(const Simulator<double>& sim, const std::string& scenario_file);
+
+}  // namespace iapf::cli
