@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Tables for docs/performance.md from iapf_bench's JSON, and the iapf_sim process timing.
+
+  bench_report.py gbench FILE.json        markdown tables: median and worst (max) CPU time
+  bench_report.py process RUNS -- CMD...  runs CMD RUNS times (after one warm-up run): median and
+                                          worst wall time, median child CPU time (user + sys)
+"""
+import json
+import os
+import re
+import resource
+import statistics
+import subprocess
+import sys
+import time
+
+
+def load(path):
+    with open(path) as f:
+        data = json.load(f)
+    runs = {}
+    for b in data["benchmarks"]:
+        if b.get("run_type") != "iteration" or b.get("error_occurred"):
+            continue
+        runs.setdefault(b["run_name"], []).append(b)
+    return data.get("context", {}), runs
+
+
+def to_ns(b, key):
+    scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
+    return b[key] * scale
+
+
+def med_max(bs, key):
+    v = [to_ns(b, key) for b in bs]
+    return statistics.median(v), max(v), len(v)
+
+
+def fmt_ns(x):
+    if x >= 1e6:
+        return f"{x / 1e6:.2f} ms"
+    if x >= 1e3:
+        return f"{x / 1e3:.2f} us"
+    return f"{x:.1f} ns"
+
+
+def gbench(path):
+    ctx, runs = load(path)
+    print(f"machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, "
+          f"load average {['%.2f' % x for x in ctx.get('load_avg', [])]}, "
+          f"library build {ctx.get('library_build_type')}; date {ctx.get('date')}")
+    reps = sorted({len(v) for v in runs.values()})
+    print(f"repetitions per benchmark: {reps}; figures are CPU time (thread was on a core); "
+          "'wall' is real time, which on a shared machine includes time spent preempted.\n")
+
+    # 1. Distance queries.
+    shapes = ["sphere", "cylinder", "hemisphere"]
+    kinds = [("closed_form/double", "closed form, double"), ("closed_form/float", "closed form, float"),
+             ("fcl_routines/double", "closest_surface_point_fcl, double"),
+             ("plain_fcl/double", "plain fcl::distance, double")]
+    print("### Distance query (ns per query, CPU: median [worst of the repetitions])\n")
+    print("| shape | " + " | ".join(k[1] for k in kinds) + " | fcl routines / closed | plain FCL / closed |")
+    print("|---" * (len(kinds) + 3) + "|")
+    for s in shapes:
+        cells, meds = [], {}
+        for k, _ in kinds:
+            bs = runs.get(f"distance/{k}/{s}")
+            if not bs:
+                cells.append("-")
+                continue
+            m, w, _ = med_max(bs, "cpu_time")
+            meds[k] = m
+            cells.append(f"{m:.1f} [{w:.1f}]")
+        c = meds.get("closed_form/double")
+        r1 = f"{meds['fcl_routines/double'] / c:.1f}x" if c and "fcl_routines/double" in meds else "-"
+        r2 = f"{meds['plain_fcl/double'] / c:.1f}x" if c and "plain_fcl/double" in meds else "-"
+        print(f"| {s} | " + " | ".join(cells) + f" | {r1} | {r2} |")
+    print()
+
+    # 2. Controller step.
+    ctl = {}
+    for name, bs in runs.items():
+        m = re.match(r"controller_step/A4/double/k:(\d+)/m:(\d+)$", name)
+        if m:
+            ctl[(int(m.group(1)), int(m.group(2)))] = bs
+    if ctl:
+        ks = sorted({k for k, _ in ctl})
+        ms = sorted({m for _, m in ctl})
+        print("### Controller::step, A4, double (ns per step, CPU: median [worst])\n")
+        print("| k neighbours | " + " | ".join(f"m = {m}" for m in ms) + " |")
+        print("|---" * (len(ms) + 1) + "|")
+        for k in ks:
+            cells = []
+            for m in ms:
+                if (k, m) in ctl:
+                    md, w, _ = med_max(ctl[(k, m)], "cpu_time")
+                    cells.append(f"{md:.0f} [{w:.0f}]")
+                else:
+                    cells.append("-")
+            print(f"| {k} | " + " | ".join(cells) + " |")
+        print()
+
+    # 3. Simulator step.
+    sim = {}
+    for name, bs in runs.items():
+        m = re.match(r"simulator_step/double/1thread/N:(\d+)/M:(\d+)/metrics:(\d)$", name)
+        if m:
+            sim[tuple(int(g) for g in m.groups())] = bs
+    if sim:
+        print("### Simulator::step, double, 1 thread, 1 body per (50 m)^3\n")
+        print("| N | M | metrics | per step, CPU median [worst] | wall median | "
+              "agent-steps/s median [worst] |")
+        print("|---|---|---|---|---|---|")
+        med = {}
+        for key in sorted(sim, key=lambda t: (-t[2], t[0], t[1])):
+            bs = sim[key]
+            md, w, _ = med_max(bs, "cpu_time")
+            wall, _, _ = med_max(bs, "real_time")
+            rates = [b["agent_steps_per_s"] for b in bs]
+            med[key] = md
+            print(f"| {key[0]} | {key[1]} | {'on' if key[2] else 'off'} | {fmt_ns(md)} [{fmt_ns(w)}] | "
+                  f"{fmt_ns(wall)} | {statistics.median(rates):.3g} [{min(rates):.3g}] |")
+        print()
+        print("EXTRAPOLATED, not measured: N = M = 10000, 1 thread, assuming the O(N^2 + N M) "
+              "terms dominate (both scale x25 from N = M = 2000, x100 from N = M = 1000):\n")
+        for metrics in (1, 0):
+            for base, factor in (((2000, 2000, metrics), 25), ((1000, 1000, metrics), 100)):
+                if base in med:
+                    t = med[base] * factor
+                    print(f"- metrics {'on' if metrics else 'off'}, from N = M = {base[0]}: "
+                          f"{fmt_ns(t)} per step, {10000 / (t * 1e-9):.3g} agent-steps/s "
+                          f"(x2 for 2 ideal threads: {2 * 10000 / (t * 1e-9):.3g})")
+        print()
+
+
+def process(n, cmd):
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)  # warm-up: page cache, binary
+    wall, cpu = [], []
+    for _ in range(n):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        t1 = time.perf_counter()
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        wall.append((t1 - t0) * 1e3)
+        cpu.append((r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime) * 1e3)
+    print(f"### Whole process: {' '.join(os.path.basename(c) if i == 0 else c for i, c in enumerate(cmd))}\n")
+    print(f"{n} runs after 1 warm-up, load average {os.getloadavg()[0]:.2f}\n")
+    print("| | median | worst | best |")
+    print("|---|---|---|---|")
+    print(f"| wall [ms] | {statistics.median(wall):.1f} | {max(wall):.1f} | {min(wall):.1f} |")
+    print(f"| CPU user+sys [ms] | {statistics.median(cpu):.1f} | {max(cpu):.1f} | {min(cpu):.1f} |")
+    print()
+
+
+def main(argv):
+    if len(argv) >= 2 and argv[0] == "gbench":
+        gbench(argv[1])
+    elif len(argv) >= 4 and argv[0] == "process" and argv[2] == "--":
+        process(int(argv[1]), argv[3:])
+    else:
+        sys.exit(__doc__)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
