@@ -84,7 +84,7 @@ function(iapf_configure_own_target target)
       message(FATAL_ERROR "iapf: IAPF_SANITIZE is only implemented for GCC/Clang")
     endif()
     set(_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-    target_compile_options(${target} PRIVATE ${_san} -g)
+    target_compile_options(${target} PRIVATE ${_san})  # debug info: from the build type
     target_link_options(${target} PRIVATE ${_san})
   endif()
 endfunction()

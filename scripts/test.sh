@@ -6,7 +6,8 @@
 #   scripts/test.sh [--sanitize] -R cli     further arguments go to ctest
 #
 # Environment: IAPF_CMAKE_ARGS (extra configure arguments, word-split), CTEST_PARALLEL_LEVEL,
-# IAPF_SKIP_DEPS=1, IAPF_ASAN_BUILD_TYPE (default RelWithDebInfo).
+# IAPF_SKIP_DEPS=1, IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
+# "-O1 -g1").
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -23,7 +24,10 @@ bash scripts/install-deps.sh
 extra=(${IAPF_CMAKE_ARGS:-})
 if [[ "$sanitize" == 1 ]]; then
   build_dir=build-asan
-  cfg=(-DCMAKE_BUILD_TYPE="${IAPF_ASAN_BUILD_TYPE:-RelWithDebInfo}" -DIAPF_SANITIZE=ON)
+  # Debug = assertions on (Eigen's index and no-malloc checks), but at -O1 -g1: line tables are
+  # enough for ASan's stack traces and compile in half the time of -O2 -g.
+  cfg=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=${IAPF_ASAN_FLAGS:--O1 -g1}"
+       -DIAPF_SANITIZE=ON)
   export ASAN_OPTIONS="${ASAN_OPTIONS:-strict_string_checks=1:detect_stack_use_after_return=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else

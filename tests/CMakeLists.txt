@@ -7,7 +7,17 @@ include(Catch)
 file(GLOB IAPF_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(SORT IAPF_TEST_SOURCES)
 
-add_executable(iapf_tests catch_main.cpp ${IAPF_TEST_SOURCES})
+# Catch2's runner is the biggest translation unit and none of our code: compile it once, quickly
+# (-O0 -g0) and without sanitizers, whatever the build type. That saves ~2 min of CPU per ASan
+# build; an uninstrumented object links fine into an ASan/UBSan program.
+add_library(iapf_catch_main OBJECT catch_main.cpp)
+target_link_libraries(iapf_catch_main PRIVATE Catch2::Catch2)
+target_compile_features(iapf_catch_main PRIVATE cxx_std_17)
+if(NOT MSVC)
+  target_compile_options(iapf_catch_main PRIVATE -O0 -g0)
+endif()
+
+add_executable(iapf_tests $<TARGET_OBJECTS:iapf_catch_main> ${IAPF_TEST_SOURCES})
 target_link_libraries(iapf_tests PRIVATE iapf::iapf Catch2::Catch2)
 iapf_configure_own_target(iapf_tests)
 target_compile_definitions(iapf_tests PRIVATE
@@ -25,6 +35,12 @@ if(_iapf_has_no_alloc)
   add_executable(iapf_no_alloc no_alloc/no_alloc.cpp)
   target_link_libraries(iapf_no_alloc PRIVATE iapf::iapf)
   iapf_configure_own_target(iapf_no_alloc)
+  # Eigen's EIGEN_RUNTIME_NO_MALLOC check is an eigen_assert, i.e. gone under NDEBUG (Release),
+  # and Eigen allocates with std::malloc, which the counting operator new does not see. Keep
+  # assertions on in this program so the check stays live in every build type.
+  if(NOT MSVC)
+    target_compile_options(iapf_no_alloc PRIVATE -UNDEBUG)
+  endif()
   add_test(NAME no_alloc COMMAND iapf_no_alloc)
   set_tests_properties(no_alloc PROPERTIES TIMEOUT 300)
 endif()
