@@ -1,5 +1,7 @@
 #include "csv_writer.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -98,10 +100,9 @@ void CsvFile::header(std::string_view names) {
   --rows_;  // rows() counts data rows
 }
 
-bool CsvFile::commit() {
+bool CsvFile::finish() {
   if (!file_) {
     if (!failed_) fail("not open: " + temp_path_);
-    discard();
     return false;
   }
   flush();
@@ -110,18 +111,24 @@ bool CsvFile::commit() {
   errno = 0;
   if (std::fclose(file_) != 0) fail("cannot close " + temp_path_);
   file_ = nullptr;
-  if (!failed_) {
-    errno = 0;
-    if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0)
-      fail("cannot rename " + temp_path_ + " to " + final_path_);
-    else
-      committed_ = true;
-  }
-  if (failed_) {
-    discard();
+  return !failed_;
+}
+
+bool CsvFile::publish() {
+  if (failed_ || file_) return false;
+  errno = 0;
+  if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
+    fail("cannot rename " + temp_path_ + " to " + final_path_);
     return false;
   }
+  committed_ = true;
   return true;
+}
+
+bool CsvFile::commit() {
+  if (finish() && publish()) return true;
+  discard();
+  return false;
 }
 
 std::string CsvFile::discard() {
@@ -132,7 +139,8 @@ std::string CsvFile::discard() {
   used_ = 0;
   if (committed_ || temp_path_.empty()) return "";
   const std::string removed = temp_path_;
-  const bool existed = std::remove(temp_path_.c_str()) == 0;
+  // unlink, not std::remove: a directory that happens to have the temporary's name is not ours.
+  const bool existed = ::unlink(temp_path_.c_str()) == 0;
   temp_path_.clear();
   return existed ? removed : "";
 }

@@ -84,7 +84,11 @@ class CsvFile {
   void header(std::string_view names);
 
   /// Flushes, closes and renames. false: see error(); the temporary is then removed.
-  bool commit();
+  bool commit();  ///< finish() then publish(); discards the temporary on failure
+  /// Writes out the buffer and closes the temporary file (nothing is renamed yet).
+  bool finish();
+  /// Renames the finished temporary file to its final name.
+  bool publish();
   /// Closes and removes the temporary (idempotent). Returns the path removed, or "" if none.
   std::string discard();
 

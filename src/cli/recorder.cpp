@@ -143,12 +143,19 @@ bool Recorder::commit() {
     discard();
     return false;
   }
-  // trajectories.csv last: its presence means the run's output is complete.
+  // Every file is written out and closed before any is renamed: a failure or a signal while
+  // writing (a full disk, SIGXFSZ) then leaves only temporaries, never a final file without the
+  // others. trajectories.csv is renamed last: its presence means the run's output is complete.
   const std::vector<CsvFile*> order = {&summary_, &pairs_, &metrics_, &obstacles_, &trajectories_};
+  for (CsvFile* f : order)
+    if (!f->finish()) {
+      discard();
+      return false;
+    }
   for (std::size_t i = 0; i < order.size(); ++i) {
-    if (order[i]->commit()) continue;
+    if (order[i]->publish()) continue;
     for (std::size_t k = 0; k < i; ++k) std::remove(order[k]->final_path().c_str());  // all or none
-    for (std::size_t k = i + 1; k < order.size(); ++k) order[k]->discard();
+    discard();
     return false;
   }
   return true;
