@@ -1,11 +1,10 @@
 // Graph theory of §2.3 and the improved consensus protocol Eq. 25-26, checked against the paper's
 // matrix forms (Eq. 33-34) and its stability claim (Eq. 38-39) on the pure consensus system.
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "iapf/consensus.hpp"
 #include "iapf/graph.hpp"
-
-#include <random>
 
 using namespace iapf;
 
@@ -90,8 +89,9 @@ TEST_CASE("summing Eq. 25 over neighbours equals the matrix form -g1 L x_hat - g
   }
 }
 
-TEST_CASE("without potential fields Eq. 25 reaches consensus (Eq. 30) and V(t) of Eq. 38 never rises",
-          "[consensus]") {
+TEST_CASE(
+    "without potential fields Eq. 25 reaches consensus (Eq. 30) and V(t) of Eq. 38 never rises",
+    "[consensus]") {
   // Closed loop x_hat' = v_hat, v_hat' = u_c (Eq. 29 with F_us = 0), integrated finely.
   std::mt19937 rng(2);
   std::normal_distribution<double> n(0, 5);

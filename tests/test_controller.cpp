@@ -1,10 +1,9 @@
 // The per-UAV control law (Eq. 27) and the baselines of §5.2, as one UAV computes it on board.
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
-
-#include <random>
 
 using namespace iapf;
 
@@ -56,7 +55,8 @@ TEST_CASE("A4 output is u_c + gamma3 (F_ut + sum F_uop + sum F_uij) (Eq. 27)", "
   const std::vector<NeighbourMessage<S>> msgs = {
       message<S>(2, Vec3<S>(85, 290, 90), Vec3<S>(3.5, -3.5, 0), Vec3<S>(-14.14, -14.14, 0)),
       message<S>(3, Vec3<S>(118, 312, 88), Vec3<S>(2.5, -3.0, 0), Vec3<S>(14.14, 14.14, 0))};
-  const std::vector<SensedUav<S>> sensed = {{2, msgs[0].state.position}, {3, msgs[1].state.position}};
+  const std::vector<SensedUav<S>> sensed = {{2, msgs[0].state.position},
+                                            {3, msgs[1].state.position}};
   Obstacle<S> sphere;
   sphere.position = Vec3<S>(110, 300, 100);
   sphere.radius = 10;
@@ -73,12 +73,13 @@ TEST_CASE("A4 output is u_c + gamma3 (F_ut + sum F_uop + sum F_uij) (Eq. 27)", "
   Vec3<S> u_c = Vec3<S>::Zero();
   const auto own = formation_error<S>(self, uav1<S>().formation_offset, Vec3<S>::Zero());
   for (const auto& m : msgs)
-    u_c += consensus_term(own, formation_error<S>(m.state, m.formation_offset, Vec3<S>::Zero()), 2.0,
-                          p.gains);
+    u_c += consensus_term(own, formation_error<S>(m.state, m.formation_offset, Vec3<S>::Zero()),
+                          2.0, p.gains);
   const Vec3<S> f_att = attractive_force(self.position, uav1<S>().target, p.attractive, sc).force;
   const SurfacePoint<S> sp = closest_surface_point(sphere, self.position);
   ObstacleView<S> view{sp.point, sp.normal, sp.signed_distance, sphere.geometric_centre(), 0.0};
-  const Vec3<S> f_rep = repulsive_force(self.position, uav1<S>().target, view, p.repulsive, sc).force;
+  const Vec3<S> f_rep =
+      repulsive_force(self.position, uav1<S>().target, view, p.repulsive, sc).force;
   Vec3<S> f_uav = Vec3<S>::Zero();
   for (const auto& m : msgs)
     f_uav += inter_uav_force(self.position, m.state.position, 2.0, 40.0, p.inter_uav, sc).force;
@@ -108,15 +109,18 @@ TEST_CASE("the baselines differ from A4 exactly as §5.2 describes", "[controlle
   in.messages = msgs;
   in.sensed_uavs = sensed;
   in.obstacles = obstacles;
-  const auto run = [&](Algorithm a) { return Controller<S>(paper_params<S>(a), uav1<S>()).step(in); };
-  const auto a1 = run(Algorithm::classic_apf), a2 = run(Algorithm::iapf), a3 = run(Algorithm::ref27),
-             a4 = run(Algorithm::iapf_consensus);
+  const auto run = [&](Algorithm a) {
+    return Controller<S>(paper_params<S>(a), uav1<S>()).step(in);
+  };
+  const auto a1 = run(Algorithm::classic_apf), a2 = run(Algorithm::iapf),
+             a3 = run(Algorithm::ref27), a4 = run(Algorithm::iapf_consensus);
   SECTION("A1: traditional APF, no inter-UAV field, no consensus") {
     CHECK(a1.inter_uav.isZero());
     CHECK(a1.consensus.isZero());
     FieldScales<S> sc;
     CHECK(a1.attractive.isApprox(
-        classic_attractive_force(self.position, uav1<S>().target, paper_params<S>().classic, sc).force));
+        classic_attractive_force(self.position, uav1<S>().target, paper_params<S>().classic, sc)
+            .force));
   }
   SECTION("A2: the IAPF alone has the inter-UAV field but no consensus") {
     CHECK_FALSE(a2.inter_uav.isZero());
@@ -189,8 +193,8 @@ TEST_CASE("configuration is validated once and every problem is named", "[contro
 TEMPLATE_TEST_CASE("degenerate geometry gives finite, bounded commands", "[controller][degenerate]",
                    float, double) {
   using S = TestType;
-  for (Algorithm a : {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27,
-                      Algorithm::iapf_consensus}) {
+  for (Algorithm a :
+       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus}) {
     ControllerParams<S> p = paper_params<S>(a);
     p.inter_uav.inner_region = InnerRegion::barrier;
     p.max_acceleration = S(100);
@@ -208,13 +212,13 @@ TEMPLATE_TEST_CASE("degenerate geometry gives finite, bounded commands", "[contr
     dome.radius = S(20);
     const std::vector<Obstacle<S>> obstacles = {sphere, cyl, dome};
     const std::vector<Vec3<S>> places = {
-        setup.target,                         // at the target (r^(q-1) and 1/rho singular)
-        setup.target + Vec3<S>(S(40), S(0), S(0)),  // exactly d_uij from the target (rho = 0)
-        sphere.position,                      // at an obstacle centre
+        setup.target,                                 // at the target (r^(q-1) and 1/rho singular)
+        setup.target + Vec3<S>(S(40), S(0), S(0)),    // exactly d_uij from the target (rho = 0)
+        sphere.position,                              // at an obstacle centre
         sphere.position + Vec3<S>(S(3), S(0), S(0)),  // inside an obstacle
-        Vec3<S>(S(50), S(0), S(40)),          // on a cylinder axis
-        dome.position,                        // at the hemisphere's base centre
-        Vec3<S>(S(1e7), S(-1e7), S(1e7))};    // very far away
+        Vec3<S>(S(50), S(0), S(40)),                  // on a cylinder axis
+        dome.position,                                // at the hemisphere's base centre
+        Vec3<S>(S(1e7), S(-1e7), S(1e7))};            // very far away
     for (const Vec3<S>& x : places) {
       const std::vector<NeighbourMessage<S>> msgs = {
           message<S>(2, x, Vec3<S>::Zero(), Vec3<S>::Zero()),  // coincident neighbour
@@ -228,7 +232,8 @@ TEMPLATE_TEST_CASE("degenerate geometry gives finite, bounded commands", "[contr
       const ControlOutput<S> out = c.step(in);
       INFO("algorithm " << to_string(a) << " at " << x.transpose());
       CHECK(out.acceleration.allFinite());
-      CHECK(out.acceleration.norm() <= p.max_acceleration * (S(1) + S(4) * std::numeric_limits<S>::epsilon()));
+      CHECK(out.acceleration.norm() <=
+            p.max_acceleration * (S(1) + S(4) * std::numeric_limits<S>::epsilon()));
     }
   }
 }

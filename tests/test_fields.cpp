@@ -9,14 +9,13 @@
 // 1/d^2 terms) whose third derivative is at most ~5*6*7/6 = 35 |U| / L^3 relative; with a margin
 // for the float evaluation of U itself we allow 200 eps^(2/3) (|U| / L + |F|).
 #include <catch2/catch.hpp>
+#include <random>
 
 #include "iapf/fields/attractive.hpp"
 #include "iapf/fields/classic_apf.hpp"
 #include "iapf/fields/inter_uav.hpp"
 #include "iapf/fields/repulsive.hpp"
 #include "iapf/num_diff.hpp"
-
-#include <random>
 
 using namespace iapf;
 
@@ -49,15 +48,16 @@ void check_gradient(U&& potential, const Vec3<S>& x, const Vec3<S>& force, S sca
   const S h = central_difference_step(scale);
   const Vec3<S> num = -numerical_gradient<S>(potential, x, h);
   const S tol = gradient_tolerance(potential(x), force.norm(), scale);
-  INFO("x = " << x.transpose() << "  force = " << force.transpose() << "  -grad U = "
-              << num.transpose() << "  tol = " << tol);
+  INFO("x = " << x.transpose() << "  force = " << force.transpose()
+              << "  -grad U = " << num.transpose() << "  tol = " << tol);
   CHECK((force - num).norm() <= tol);
 }
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("attractive force (Eq. 13) is minus the gradient of Eq. 12 on both sides of d_uij",
-                   "[fields][gradient]", float, double) {
+TEMPLATE_TEST_CASE(
+    "attractive force (Eq. 13) is minus the gradient of Eq. 12 on both sides of d_uij",
+    "[fields][gradient]", float, double) {
   using S = TestType;
   std::mt19937 rng(12);
   AttractiveParams<S> p;
@@ -66,7 +66,8 @@ TEMPLATE_TEST_CASE("attractive force (Eq. 13) is minus the gradient of Eq. 12 on
   sc.force_limit = std::numeric_limits<S>::max();  // compare the uncapped field
   int inside = 0, outside = 0;
   for (int k = 0; k < 2000; ++k) {
-    const Vec3<S> target(uniform<S>(rng, -50, 50), uniform<S>(rng, -50, 50), uniform<S>(rng, 0, 100));
+    const Vec3<S> target(uniform<S>(rng, -50, 50), uniform<S>(rng, -50, 50),
+                         uniform<S>(rng, 0, 100));
     const S r = uniform<S>(rng, 0.5, 150);
     const S margin = std::abs(r - p.switch_distance);
     if (margin < S(0.5)) continue;  // stay clear of the branch switch by far more than h
@@ -106,7 +107,8 @@ TEMPLATE_TEST_CASE("classic APF forces (Eq. 7, 9) are minus the gradients of Eq.
   const Vec3<S> centre(S(10), S(-5), S(30));
   const S radius = S(8);
   for (int k = 0; k < 2000; ++k) {
-    const Vec3<S> target(uniform<S>(rng, -50, 50), uniform<S>(rng, -50, 50), uniform<S>(rng, 0, 60));
+    const Vec3<S> target(uniform<S>(rng, -50, 50), uniform<S>(rng, -50, 50),
+                         uniform<S>(rng, 0, 60));
     const S d = uniform<S>(rng, 0.3, 19.5);
     const Vec3<S> n = random_direction<S>(rng);
     const Vec3<S> x = centre + (radius + d) * n;
@@ -162,8 +164,9 @@ TEMPLATE_TEST_CASE("repulsive force (Eq. 17) is minus the gradient of Eq. 16 wit
   }
 }
 
-TEST_CASE("repulsive gain follows Eq. 18: the obstacle speed enters only when theta > 0 and v_o > 0",
-          "[fields]") {
+TEST_CASE(
+    "repulsive gain follows Eq. 18: the obstacle speed enters only when theta > 0 and v_o > 0",
+    "[fields]") {
   RepulsiveParams<double> p;
   p.d_min = 2;
   p.d_max = 20;
@@ -207,7 +210,8 @@ TEMPLATE_TEST_CASE("inter-UAV force (Eq. 22) is minus the gradient of Eq. 21 in 
       const S d = uniform<S>(rng, 2.5, 99.5);
       const S margin = std::min({std::abs(d - d_expected), d - p.d_min, p.d_max - d});
       if (margin < S(0.3)) continue;
-      const Vec3<S> xj(uniform<S>(rng, -100, 100), uniform<S>(rng, -100, 100), uniform<S>(rng, 0, 100));
+      const Vec3<S> xj(uniform<S>(rng, -100, 100), uniform<S>(rng, -100, 100),
+                       uniform<S>(rng, 0, 100));
       const Vec3<S> xi = xj + d * random_direction<S>(rng);
       const S rho = inter_uav_rho(d, d_expected);
       const S gain = d > d_expected ? inter_uav_attraction_gain(rho, sc.exponent_cap)
@@ -224,7 +228,8 @@ TEMPLATE_TEST_CASE("inter-UAV force (Eq. 22) is minus the gradient of Eq. 21 in 
   }
 }
 
-TEST_CASE("Eq. 22 as printed does not vanish just above d_uij, the deviation form does", "[fields]") {
+TEST_CASE("Eq. 22 as printed does not vanish just above d_uij, the deviation form does",
+          "[fields]") {
   InterUavParams<double> p;
   p.d_min = 2;
   p.d_max = 100;
@@ -232,7 +237,8 @@ TEST_CASE("Eq. 22 as printed does not vanish just above d_uij, the deviation for
   const Vec3<double> xj(0, 0, 0), xi(40.001, 0, 0);
   p.attraction = InterUavAttraction::literal;
   // -a alpha (x_i - x_j) with alpha ~ 2: about 2 * 2 * 40 = 160 towards j.
-  CHECK(inter_uav_force(xi, xj, 2.0, 40.0, p, sc).force.x() == Approx(-2 * (1 + std::exp(0.001)) * 40.001));
+  CHECK(inter_uav_force(xi, xj, 2.0, 40.0, p, sc).force.x() ==
+        Approx(-2 * (1 + std::exp(0.001)) * 40.001));
   p.attraction = InterUavAttraction::deviation;
   CHECK(std::abs(inter_uav_force(xi, xj, 2.0, 40.0, p, sc).force.x()) < 0.01);
 }
@@ -252,7 +258,8 @@ TEST_CASE("inside d_omin the repulsive potential is +infinity and the kernel rep
   }
 }
 
-TEST_CASE("below d_umin the inter-UAV field is zero as printed, or a barrier if chosen", "[fields]") {
+TEST_CASE("below d_umin the inter-UAV field is zero as printed, or a barrier if chosen",
+          "[fields]") {
   InterUavParams<double> p;
   p.d_min = 5;
   FieldScales<double> sc;

@@ -28,7 +28,8 @@ inline FormationError<S> formation_error(const AgentState<S>& state, const Vec3<
   return {state.position - offset, state.velocity - expected_velocity};
 }
 
-/// One neighbour's term of Eq. (25): -a_ij [gamma1 (x_hat_i - x_hat_j) + gamma2 (v_hat_i - v_hat_j)].
+/// One neighbour's term of Eq. (25): -a_ij [gamma1 (x_hat_i - x_hat_j) + gamma2 (v_hat_i -
+/// v_hat_j)].
 template <class S>
 inline Vec3<S> consensus_term(const FormationError<S>& self, const FormationError<S>& neighbour,
                               S weight, const ConsensusGains<S>& g) noexcept {

@@ -8,6 +8,12 @@
 // is noexcept, allocates nothing and returns a finite, bounded acceleration for every input.
 #pragma once
 
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "iapf/consensus.hpp"
 #include "iapf/fields/attractive.hpp"
 #include "iapf/fields/classic_apf.hpp"
@@ -16,12 +22,6 @@
 #include "iapf/obstacles.hpp"
 #include "iapf/types.hpp"
 #include "iapf/validation.hpp"
-
-#include <limits>
-#include <stdexcept>
-#include <string>
-#include <utility>
-#include <vector>
 
 namespace iapf {
 
@@ -36,20 +36,28 @@ enum class Algorithm {
 
 inline const char* to_string(Algorithm a) noexcept {
   switch (a) {
-    case Algorithm::classic_apf: return "A1";
-    case Algorithm::iapf: return "A2";
-    case Algorithm::ref27: return "A3";
-    case Algorithm::iapf_consensus: return "A4";
+    case Algorithm::classic_apf:
+      return "A1";
+    case Algorithm::iapf:
+      return "A2";
+    case Algorithm::ref27:
+      return "A3";
+    case Algorithm::iapf_consensus:
+      return "A4";
   }
   return "?";
 }
 
 inline const char* describe(Algorithm a) noexcept {
   switch (a) {
-    case Algorithm::classic_apf: return "traditional APF (Eq. 6-10)";
-    case Algorithm::iapf: return "IAPF alone (Eq. 11-24)";
-    case Algorithm::ref27: return "IAPF + consensus as ref. [27] (unweighted, no v_o)";
-    case Algorithm::iapf_consensus: return "IAPF + consensus (Eq. 27)";
+    case Algorithm::classic_apf:
+      return "traditional APF (Eq. 6-10)";
+    case Algorithm::iapf:
+      return "IAPF alone (Eq. 11-24)";
+    case Algorithm::ref27:
+      return "IAPF + consensus as ref. [27] (unweighted, no v_o)";
+    case Algorithm::iapf_consensus:
+      return "IAPF + consensus (Eq. 27)";
   }
   return "?";
 }
@@ -57,9 +65,9 @@ inline const char* describe(Algorithm a) noexcept {
 /// Accepts "A1".."A4" and the names classic_apf, iapf, ref27, iapf_consensus.
 inline bool parse_algorithm(const std::string& s, Algorithm& out) noexcept {
   const std::pair<const char*, Algorithm> names[] = {
-      {"A1", Algorithm::classic_apf}, {"classic_apf", Algorithm::classic_apf},
-      {"A2", Algorithm::iapf},        {"iapf", Algorithm::iapf},
-      {"A3", Algorithm::ref27},       {"ref27", Algorithm::ref27},
+      {"A1", Algorithm::classic_apf},    {"classic_apf", Algorithm::classic_apf},
+      {"A2", Algorithm::iapf},           {"iapf", Algorithm::iapf},
+      {"A3", Algorithm::ref27},          {"ref27", Algorithm::ref27},
       {"A4", Algorithm::iapf_consensus}, {"iapf_consensus", Algorithm::iapf_consensus}};
   for (const auto& [name, a] : names)
     if (s == name) {
@@ -71,7 +79,8 @@ inline bool parse_algorithm(const std::string& s, Algorithm& out) noexcept {
 
 /// Which point of an obstacle is x_op in Eq. 16-19.
 enum class SurfacePointRule {
-  closest_point,  ///< the closest surface point (what FCL computes; Eq. 17 is then an exact gradient)
+  closest_point,  ///< the closest surface point (what FCL computes; Eq. 17 is then an exact
+                  ///< gradient)
   centre_line     ///< the paper's text: where the segment UAV -> geometric centre meets the surface
 };
 
@@ -79,16 +88,17 @@ enum class SurfacePointRule {
 enum class DistanceBackend { closed_form, fcl };
 
 /// Parameters shared by every UAV of a formation. Lengths in metres, times in seconds. Defaults
-/// read the paper literally where it gives a value (§5.1) and are marked "choice" where it does not.
+/// read the paper literally where it gives a value (§5.1) and are marked "choice" where it does
+/// not.
 template <class S>
 struct ControllerParams {
   Algorithm algorithm = Algorithm::iapf_consensus;
-  ConsensusGains<S> gains;           ///< gamma_1, gamma_2, gamma_3 of Eq. 25-27
-  AttractiveParams<S> attractive;    ///< Eq. 12-15 [m]
-  RepulsiveParams<S> repulsive;      ///< Eq. 16-20 [m]
-  InterUavParams<S> inter_uav;       ///< Eq. 21-24 [m]
-  ClassicApfParams<S> classic;       ///< Eq. 6-9 for A1 [m]
-  FieldScales<S> scales;             ///< length/velocity units, exponent and force caps
+  ConsensusGains<S> gains;         ///< gamma_1, gamma_2, gamma_3 of Eq. 25-27
+  AttractiveParams<S> attractive;  ///< Eq. 12-15 [m]
+  RepulsiveParams<S> repulsive;    ///< Eq. 16-20 [m]
+  InterUavParams<S> inter_uav;     ///< Eq. 21-24 [m]
+  ClassicApfParams<S> classic;     ///< Eq. 6-9 for A1 [m]
+  FieldScales<S> scales;           ///< length/velocity units, exponent and force caps
   SurfacePointRule surface_point = SurfacePointRule::closest_point;
   DistanceBackend distance_backend = DistanceBackend::closed_form;
   /// Weight of Eq. 22's repulsive branch for a sensed UAV j with a_ij = 0 (in N_bar_i(t) but not in
@@ -109,8 +119,8 @@ struct ControllerParams {
 /// One communication link of UAV i: a_ij > 0 and the expected distance d_uij.
 template <class S>
 struct Link {
-  int neighbour = -1;       ///< id of UAV j
-  S weight = S(0);          ///< a_ij > 0
+  int neighbour = -1;          ///< id of UAV j
+  S weight = S(0);             ///< a_ij > 0
   S expected_distance = S(0);  ///< d_uij [m]
 };
 
@@ -128,7 +138,7 @@ struct UavSetup {
 template <class S>
 struct NeighbourMessage {
   int sender = -1;
-  S stamp = S(0);                               ///< time the state was measured [s]
+  S stamp = S(0);  ///< time the state was measured [s]
   AgentState<S> state;
   Vec3<S> formation_offset = Vec3<S>::Zero();   ///< x'_uj
   Vec3<S> expected_velocity = Vec3<S>::Zero();  ///< v'_uj
@@ -158,7 +168,7 @@ struct ControlOutput {
   Vec3<S> attractive = Vec3<S>::Zero();    ///< gamma_3 F_uti
   Vec3<S> repulsive = Vec3<S>::Zero();     ///< gamma_3 sum_o F_uopi (finite terms)
   Vec3<S> inter_uav = Vec3<S>::Zero();     ///< gamma_3 sum_j F_uij (finite terms)
-  bool barrier = false;   ///< a +infinity region (inside d_omin, or d_umin if enabled) was entered
+  bool barrier = false;  ///< a +infinity region (inside d_omin, or d_umin if enabled) was entered
   bool invalid_state = false;  ///< own state not finite: the command is zero
   unsigned messages_used = 0;
   unsigned messages_ignored = 0;  ///< stale, from unknown senders, or not finite
@@ -332,8 +342,9 @@ class Controller {
       }
       ++out.messages_used;
       if (use_consensus)
-        u_c += consensus_term(own, formation_error(m.state, m.formation_offset, m.expected_velocity),
-                              link->weight, params_.gains);
+        u_c +=
+            consensus_term(own, formation_error(m.state, m.formation_offset, m.expected_velocity),
+                           link->weight, params_.gains);
     }
 
     // Eq. 27: u = u_c + gamma_3 (F_ut + sum F_uop + sum F_uij), plus the optional damping.
@@ -387,9 +398,8 @@ class Controller {
   static bool valid_obstacle(const Obstacle<S>& o) noexcept { return iapf::validate(o) == nullptr; }
 
   static bool message_finite(const NeighbourMessage<S>& m) noexcept {
-    return std::isfinite(m.stamp) && m.state.position.allFinite() &&
-           m.state.velocity.allFinite() && m.formation_offset.allFinite() &&
-           m.expected_velocity.allFinite();
+    return std::isfinite(m.stamp) && m.state.position.allFinite() && m.state.velocity.allFinite() &&
+           m.formation_offset.allFinite() && m.expected_velocity.allFinite();
   }
 
   ControllerParams<S> params_;

@@ -3,14 +3,13 @@
 // spanning-tree condition of assumption 3. Used at set-up; nothing here runs in a control step.
 #pragma once
 
-#include "iapf/validation.hpp"
-
 #include <Eigen/Core>
-
 #include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "iapf/validation.hpp"
 
 namespace iapf {
 
@@ -29,9 +28,7 @@ class CommunicationGraph {
   S weight(std::size_t i, std::size_t j) const noexcept { return a_(i, j); }
 
   /// In-degree matrix D: d_ii = sum_j a_ij (§2.3).
-  MatrixX<S> degree() const {
-    return a_.rowwise().sum().asDiagonal();
-  }
+  MatrixX<S> degree() const { return a_.rowwise().sum().asDiagonal(); }
 
   /// Laplacian L = D - A, Eq. (34).
   MatrixX<S> laplacian() const { return degree() - a_; }
@@ -98,8 +95,9 @@ class CommunicationGraph {
                                           detail::format_value(a_(j, i)) + " at " + at(j, i)});
       }
     if (errors.empty() && !has_spanning_tree())
-      errors.push_back({"", "the graph has no spanning tree (assumption 3): some UAV receives "
-                            "no information from the others"});
+      errors.push_back({"",
+                        "the graph has no spanning tree (assumption 3): some UAV receives "
+                        "no information from the others"});
     return errors;
   }
 

@@ -6,16 +6,16 @@
 // definition is in docs/metrics.md.
 #pragma once
 
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <vector>
+
 #include "iapf/controller.hpp"
 #include "iapf/graph.hpp"
 #include "iapf/obstacles.hpp"
 #include "iapf/scenario.hpp"
 #include "iapf/types.hpp"
-
-#include <cmath>
-#include <limits>
-#include <optional>
-#include <vector>
 
 namespace iapf {
 
@@ -134,14 +134,14 @@ class RunStatistics {
 /// and velocity errors of Eq. 30 (x_hat = x - x', v_hat = v - v', Eq. 26).
 template <class S>
 struct PairMetrics {
-  int uav_a = -1, uav_b = -1;  ///< ids (1-based), uav_a < uav_b
-  bool linked = false;         ///< a_ab > 0 or a_ba > 0
-  S distance = S(0);           ///< ||x_a - x_b|| [m]
-  S expected_distance = S(0);  ///< ||x'_a - x'_b|| [m]
-  S height_difference = S(0);  ///< z_a - z_b [m] (Fig. 5's relative height, signed)
+  int uav_a = -1, uav_b = -1;           ///< ids (1-based), uav_a < uav_b
+  bool linked = false;                  ///< a_ab > 0 or a_ba > 0
+  S distance = S(0);                    ///< ||x_a - x_b|| [m]
+  S expected_distance = S(0);           ///< ||x'_a - x'_b|| [m]
+  S height_difference = S(0);           ///< z_a - z_b [m] (Fig. 5's relative height, signed)
   S expected_height_difference = S(0);  ///< z'_a - z'_b [m]
-  S formation_error = S(0);    ///< ||x_hat_a - x_hat_b|| (Eq. 30, first line) [m]
-  S velocity_error = S(0);     ///< ||v_hat_a - v_hat_b|| (Eq. 30, second line) [m/s]
+  S formation_error = S(0);             ///< ||x_hat_a - x_hat_b|| (Eq. 30, first line) [m]
+  S velocity_error = S(0);              ///< ||v_hat_a - v_hat_b|| (Eq. 30, second line) [m/s]
 };
 
 template <class S>
@@ -169,8 +169,9 @@ PairMetrics<S> pair_metrics(std::size_t a, std::size_t b, const AgentState<S>& s
 /// `repulsive` and hence `total` are +infinity while a UAV is inside d_omin (Eq. 16).
 template <class S>
 struct LyapunovTerms {
-  S kinetic = S(0);    ///< 1/2 v_hat^T v_hat
-  S consensus = S(0);  ///< 1/2 gamma1 x_hat^T L x_hat = 1/4 gamma1 sum_ij a_ij ||x_hat_i - x_hat_j||^2
+  S kinetic = S(0);  ///< 1/2 v_hat^T v_hat
+  S consensus =
+      S(0);  ///< 1/2 gamma1 x_hat^T L x_hat = 1/4 gamma1 sum_ij a_ij ||x_hat_i - x_hat_j||^2
   S repulsive = S(0);  ///< gamma3 sum_i sum_o U_uopi (Eq. 16)
   S inter_uav = S(0);  ///< 1/2 gamma3 sum_i sum_j U_uij (Eq. 21)
   S total() const noexcept { return kinetic + consensus + repulsive + inter_uav; }
@@ -202,8 +203,8 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
       const S d = sp.signed_distance / l;
       if (d > rep.d_max) continue;
       const S theta = planning_angle(xs, ts, Vec3<S>(o.geometric_centre() / l));
-      const S beta = repulsive_gain(theta, o.speed() / p.scales.velocity_unit, d, rep,
-                                    p.scales.exponent_cap);
+      const S beta =
+          repulsive_gain(theta, o.speed() / p.scales.velocity_unit, d, rep, p.scales.exponent_cap);
       v.repulsive += g3 * repulsive_potential(d, (xs - ts).norm(), beta, rep);
     }
     for (std::size_t j = 0; j < n; ++j) {
@@ -246,8 +247,8 @@ struct EpisodeCount {
 /// continuously for at least MetricParams::stagnation_time.
 template <class S>
 struct StagnationRecord {
-  std::optional<S> start_time;          ///< [s] start of the first such episode; empty: none
-  Vec3<S> position = Vec3<S>::Zero();   ///< [m] where the UAV was at start_time
+  std::optional<S> start_time;         ///< [s] start of the first such episode; empty: none
+  Vec3<S> position = Vec3<S>::Zero();  ///< [m] where the UAV was at start_time
   bool stagnated() const noexcept { return start_time.has_value(); }
 };
 
@@ -255,8 +256,8 @@ struct StagnationRecord {
 template <class S>
 struct ObstacleClearance {
   S distance = std::numeric_limits<S>::infinity();  ///< smallest signed distance [m] (< 0: inside)
-  int uav = -1;                                      ///< id (1-based); -1 before any observation
-  S time = S(0);                                     ///< [s] when (the first time it was reached)
+  int uav = -1;                                     ///< id (1-based); -1 before any observation
+  S time = S(0);                                    ///< [s] when (the first time it was reached)
 };
 
 /// The formation-recovery time: absolute, and after the last obstacle encounter.
@@ -358,8 +359,8 @@ class FormationMetrics {
   /// UAV pair (a, b) (0-based, a < b) now: distances, heights, Eq. 30's errors (Fig. 5).
   PairMetrics<S> pair(std::size_t a, std::size_t b,
                       Span<const AgentState<S>> states) const noexcept {
-    return pair_metrics(a, b, states[a], states[b], offsets_[a], offsets_[b],
-                        expected_velocity_[a], expected_velocity_[b], linked(a, b));
+    return pair_metrics(a, b, states[a], states[b], offsets_[a], offsets_[b], expected_velocity_[a],
+                        expected_velocity_[b], linked(a, b));
   }
 
   /// V(t) of Eq. 38 now (lyapunov_terms() with the scenario's graph, offsets and controller).
@@ -381,8 +382,7 @@ class FormationMetrics {
 
   /// Takes the state at time t (t increasing from call to call): `states` in UAV order, the
   /// obstacles at time t in scenario order.
-  void observe(S t, Span<const AgentState<S>> states,
-               Span<const Obstacle<S>> obstacles) noexcept {
+  void observe(S t, Span<const AgentState<S>> states, Span<const Obstacle<S>> obstacles) noexcept {
     if (observations_ == 0) first_time_ = t;
     last_time_ = t;
     ++observations_;

@@ -2,10 +2,10 @@
 // kernel is the negative gradient of its potential (tests, and users adding their own fields).
 #pragma once
 
-#include "iapf/types.hpp"
-
 #include <cmath>
 #include <limits>
+
+#include "iapf/types.hpp"
 
 namespace iapf {
 

@@ -3,15 +3,15 @@
 // once, naming each problem by the key path it would have in a scenario file.
 #pragma once
 
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
 #include "iapf/graph.hpp"
 #include "iapf/obstacles.hpp"
 #include "iapf/validation.hpp"
-
-#include <optional>
-#include <string>
-#include <vector>
 
 namespace iapf {
 
@@ -25,8 +25,8 @@ struct UavSpec {
 
 template <class S>
 struct StopConditions {
-  S arrival_tolerance = S(1);  ///< a UAV has arrived within this distance of its target [m]
-  S arrival_speed = S(1);      ///< ... and slower than this [m/s]
+  S arrival_tolerance = S(1);    ///< a UAV has arrived within this distance of its target [m]
+  S arrival_speed = S(1);        ///< ... and slower than this [m/s]
   bool when_all_arrived = true;  ///< end the run once every UAV has arrived and stayed hold_time
   S hold_time = S(0);            ///< [s] how long every UAV must have stayed arrived
 };
@@ -97,7 +97,8 @@ UavSetup<S> make_setup(const Scenario<S>& sc, std::size_t k) {
   u.expected_velocity = sc.uavs[k].expected_velocity;
   for (std::size_t j = 0; j < sc.size(); ++j)
     if (j != k && sc.adjacency(k, j) > S(0))
-      u.links.push_back({static_cast<int>(j) + 1, sc.adjacency(k, j), sc.expected_distance_between(k, j)});
+      u.links.push_back(
+          {static_cast<int>(j) + 1, sc.adjacency(k, j), sc.expected_distance_between(k, j)});
   return u;
 }
 
@@ -157,9 +158,8 @@ ConfigIssues validate(const Scenario<S>& sc) {
   } else {
     for (const auto& e : CommunicationGraph<S>(sc.adjacency).validate(sc.undirected))
       c.add("graph.adjacency" + e.path, e.message);
-    if (sc.expected_distance.size() > 0 &&
-        (sc.expected_distance.rows() != static_cast<long>(n) ||
-         sc.expected_distance.cols() != static_cast<long>(n)))
+    if (sc.expected_distance.size() > 0 && (sc.expected_distance.rows() != static_cast<long>(n) ||
+                                            sc.expected_distance.cols() != static_cast<long>(n)))
       c.add("graph.expected_distance", "must be " + std::to_string(n) + " x " + std::to_string(n));
     else if (out.empty())
       for (std::size_t k = 0; k < n; ++k) {
@@ -221,9 +221,9 @@ ConfigIssues validate(const Scenario<S>& sc) {
       const S d = closest_surface_point(sc.obstacles[o].body, sc.uavs[k].target).signed_distance;
       const std::string O = "obstacles[" + std::to_string(o) + "]";
       if (d < S(0))
-        c.add("uavs[" + std::to_string(k) + "].target",
-              "lies inside " + O + " (signed distance " + detail::format_value(d) +
-                  " m): the UAV cannot arrive");
+        c.add("uavs[" + std::to_string(k) + "].target", "lies inside " + O + " (signed distance " +
+                                                            detail::format_value(d) +
+                                                            " m): the UAV cannot arrive");
       else if (d <= shell - sc.stop.arrival_tolerance)
         c.add("uavs[" + std::to_string(k) + "].target",
               "lies " + detail::format_value(d) + " m from " + O +

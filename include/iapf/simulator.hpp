@@ -4,14 +4,14 @@
 // same snapshot, then every UAV is integrated (Eq. 2). No I/O; recording is the caller's.
 #pragma once
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
 #include "iapf/metrics.hpp"
 #include "iapf/scenario.hpp"
-
-#include <stdexcept>
-#include <string>
-#include <vector>
 
 namespace iapf {
 
@@ -41,7 +41,8 @@ class Simulator {
     if (!issues.empty()) throw ScenarioError(std::move(issues));
     const std::size_t n = sc_.size();
     controllers_.reserve(n);
-    for (std::size_t k = 0; k < n; ++k) controllers_.emplace_back(sc_.controller, make_setup(sc_, k));
+    for (std::size_t k = 0; k < n; ++k)
+      controllers_.emplace_back(sc_.controller, make_setup(sc_, k));
     states_.resize(n);
     targets_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {

@@ -1,10 +1,9 @@
-// Basic types shared by every iapf header: fixed-size Eigen aliases, a non-owning span, agent state,
-// and the small numeric guards that keep every kernel total (finite output for every input).
+// Basic types shared by every iapf header: fixed-size Eigen aliases, a non-owning span, agent
+// state, and the small numeric guards that keep every kernel total (finite output for every input).
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
-
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -26,9 +25,8 @@ class Span {
  public:
   constexpr Span() noexcept = default;
   constexpr Span(T* data, std::size_t size) noexcept : data_(data), size_(size) {}
-  template <class Container,
-            class = std::enable_if_t<std::is_convertible_v<
-                decltype(std::declval<Container&>().data()), T*>>>
+  template <class Container, class = std::enable_if_t<std::is_convertible_v<
+                                 decltype(std::declval<Container&>().data()), T*>>>
   constexpr Span(Container& c) noexcept : data_(c.data()), size_(c.size()) {}  // NOLINT(implicit)
 
   constexpr T* data() const noexcept { return data_; }
@@ -83,8 +81,8 @@ inline S capped_exp(S x, S cap) noexcept {
   return std::exp(x < -cap ? -cap : (x > cap ? cap : x));
 }
 
-/// Scales v down to magnitude `limit` when it is longer; maps non-finite input to zero. Computes the
-/// norm of v / max|v_k| so that finite vectors whose norm overflows keep their direction.
+/// Scales v down to magnitude `limit` when it is longer; maps non-finite input to zero. Computes
+/// the norm of v / max|v_k| so that finite vectors whose norm overflows keep their direction.
 template <class S>
 inline Vec3<S> saturate(const Vec3<S>& v, S limit) noexcept {
   if (!all_finite(v)) return Vec3<S>::Zero();

@@ -34,7 +34,8 @@ class IssueCollector {
   }
   template <class S>
   void positive(const std::string& path, S v) {
-    if (!(std::isfinite(v) && v > S(0))) add(path, "must be finite and > 0, got " + format_value(v));
+    if (!(std::isfinite(v) && v > S(0)))
+      add(path, "must be finite and > 0, got " + format_value(v));
   }
   template <class S>
   void non_negative(const std::string& path, S v) {

@@ -3,12 +3,12 @@
 // Its own executable, because EIGEN_RUNTIME_NO_MALLOC must be defined in every translation unit
 // that includes Eigen, and a replaced operator new is global to the program.
 #define EIGEN_RUNTIME_NO_MALLOC
-#include "iapf/iapf.hpp"
-
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+
+#include "iapf/iapf.hpp"
 
 static std::atomic<long> g_news{0};
 
@@ -38,10 +38,12 @@ template <class S>
 iapf::Scenario<S> diamond() {
   using iapf::Vec3;
   iapf::Scenario<S> sc;
-  const Vec3<S> start[4] = {{20, 480, S(129.6)}, {S(5.9), S(465.9), 95}, {S(34.1), S(494.1), 95},
-                            {20, 480, S(60.4)}};
-  const Vec3<S> offset[4] = {{0, 0, S(34.641016)}, {S(-14.142136), S(-14.142136), 0},
-                             {S(14.142136), S(14.142136), 0}, {0, 0, S(-34.641016)}};
+  const Vec3<S> start[4] = {
+      {20, 480, S(129.6)}, {S(5.9), S(465.9), 95}, {S(34.1), S(494.1), 95}, {20, 480, S(60.4)}};
+  const Vec3<S> offset[4] = {{0, 0, S(34.641016)},
+                             {S(-14.142136), S(-14.142136), 0},
+                             {S(14.142136), S(14.142136), 0},
+                             {0, 0, S(-34.641016)}};
   for (int k = 0; k < 4; ++k) {
     iapf::UavSpec<S> u;
     u.start.position = start[k];
@@ -98,8 +100,8 @@ bool check(const char* name, iapf::DistanceBackend backend, iapf::SurfacePointRu
     return false;
   }
   const long allocations = g_news.load() - before;
-  std::printf("%-40s %s: %ld allocations in 2000 simulator steps\n", name, iapf::to_string(algorithm),
-              allocations);
+  std::printf("%-40s %s: %ld allocations in 2000 simulator steps\n", name,
+              iapf::to_string(algorithm), allocations);
   return allocations == 0 && sim.step_count() == 2000;
 }
 
@@ -120,7 +122,10 @@ int main() {
                       iapf::SurfacePointRule::centre_line, iapf::Algorithm::iapf_consensus);
   // The counter itself must see allocations, or the check above proves nothing.
   const long before = g_news.load();
-  { std::vector<int> v(16); (void)v; }
+  {
+    std::vector<int> v(16);
+    (void)v;
+  }
   if (g_news.load() == before) {
     std::printf("counting operator new is not active\n");
     ok = false;

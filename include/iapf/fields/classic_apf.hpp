@@ -14,9 +14,9 @@ namespace iapf {
 
 template <class S>
 struct ClassicApfParams {
-  S attractive_gain = S(1);     ///< alpha_ut of Eq. 6-7 (the paper gives no value)
-  S repulsive_gain = S(1);      ///< beta_uo of Eq. 8-9 (the paper gives no value)
-  S influence_distance = S(20); ///< d_o of Eq. 8-9 [length unit]
+  S attractive_gain = S(1);      ///< alpha_ut of Eq. 6-7 (the paper gives no value)
+  S repulsive_gain = S(1);       ///< beta_uo of Eq. 8-9 (the paper gives no value)
+  S influence_distance = S(20);  ///< d_o of Eq. 8-9 [length unit]
 };
 
 /// U_ut = 0.5 alpha_ut ||x - x_t||^2, Eq. (6).

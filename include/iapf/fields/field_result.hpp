@@ -24,11 +24,12 @@ struct FieldScales {
   /// [m] Every length entering Eq. 6-24 (distances, d_omin, d_omax, d_umin, d_umax, d_uij and the
   /// rho's of Eq. 15, 19, 24) is measured in this unit. Literal reading: 1 m.
   S length_unit = S(1);
-  /// [m/s] The obstacle speed v_o in the exponent of Eq. 18 is measured in this unit. Literal: 1 m/s.
+  /// [m/s] The obstacle speed v_o in the exponent of Eq. 18 is measured in this unit. Literal: 1
+  /// m/s.
   S velocity_unit = S(1);
-  /// Cap on |exponent| in the gains e^{+-1/rho} (Eq. 14), e^{v_o - rho} (Eq. 18), e^{+-rho} (Eq. 23).
-  /// The literal gains overflow (1/rho -> inf at ||x - x_t|| = d_uij); e^30 ~ 1e13 is finite in
-  /// float and double even when multiplied by a 1e6 m distance.
+  /// Cap on |exponent| in the gains e^{+-1/rho} (Eq. 14), e^{v_o - rho} (Eq. 18), e^{+-rho} (Eq.
+  /// 23). The literal gains overflow (1/rho -> inf at ||x - x_t|| = d_uij); e^30 ~ 1e13 is finite
+  /// in float and double even when multiplied by a 1e6 m distance.
   S exponent_cap = S(30);
   /// Magnitude cap of every finite field force [field units]: keeps the output bounded near the
   /// 1/d^3 singularities. Never reached with validated d_omin, d_umin in the literal reading.

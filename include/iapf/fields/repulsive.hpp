@@ -4,7 +4,8 @@
 // Lengths in the field's length unit. With d = ||x - x_op||, r = ||x - x_t||, n_o the outward unit
 // vector from the surface point x_op to the UAV and n_t = (x - x_t)/r, the gradient of Eq. 16 at
 // fixed beta (as the paper differentiates) is, as a vector,
-//   F = beta [ (1/d - 1/d_omax) r^q / d^2  n_o  -  0.5 q (1/d - 1/d_omax)^2 r^(q-1)  n_t ]  (Eq. 17)
+//   F = beta [ (1/d - 1/d_omax) r^q / d^2  n_o  -  0.5 q (1/d - 1/d_omax)^2 r^(q-1)  n_t ]  (Eq.
+//   17)
 // The paper writes the two terms as scalars; the second one points towards the target, which is
 // what lets it "reduce the repulsive force" near the goal (§3.2.2). When x_op is the closest
 // surface point, grad d = n_o exactly, so Eq. 17 is the true gradient of Eq. 16 (tested).
@@ -47,8 +48,7 @@ inline S repulsive_rho(S d, const RepulsiveParams<S>& p) noexcept {
 /// beta_uo(theta, v_o, rho) of Eq. (18). `v_o` is the obstacle speed already divided by the
 /// velocity unit. The first branch applies for theta > 0, v_o > 0 inside (d_omin, d_omax].
 template <class S>
-inline S repulsive_gain(S theta, S v_o, S d, const RepulsiveParams<S>& p,
-                        S exponent_cap) noexcept {
+inline S repulsive_gain(S theta, S v_o, S d, const RepulsiveParams<S>& p, S exponent_cap) noexcept {
   const S rho = repulsive_rho(d, p);
   const bool in_region = d > p.d_min && d <= p.d_max;
   const bool moving = p.use_obstacle_speed && theta > S(0) && v_o > S(0) && in_region;
@@ -70,9 +70,9 @@ template <class S>
 struct ObstacleView {
   Vec3<S> surface_point = Vec3<S>::Zero();  ///< x_op [length unit]
   Vec3<S> normal = Vec3<S>::UnitZ();        ///< outward unit normal at x_op
-  S distance = S(0);      ///< signed ||x - x_op||: negative inside the obstacle [length unit]
-  Vec3<S> centre = Vec3<S>::Zero();         ///< geometric centre x_o of Eq. 20 [length unit]
-  S speed = S(0);         ///< v_o of Eq. 18 [velocity unit]
+  S distance = S(0);  ///< signed ||x - x_op||: negative inside the obstacle [length unit]
+  Vec3<S> centre = Vec3<S>::Zero();  ///< geometric centre x_o of Eq. 20 [length unit]
+  S speed = S(0);                    ///< v_o of Eq. 18 [velocity unit]
 };
 
 /// F_uopi of Eq. (17) with the gain of Eq. (18)-(20). In [0, d_omin] the potential is +infinity
