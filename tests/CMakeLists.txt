@@ -68,8 +68,7 @@ set(IAPF_CONSUMER_EXAMPLE_SOURCE "${PROJECT_SOURCE_DIR}/examples/embedding.cpp" 
 
 if(NOT IAPF_INSTALL)
   message(STATUS "iapf: IAPF_INSTALL is OFF, no install/consumer test")
-  return()
-endif()
+else()
 
 set(_iapf_install_test_dir "${CMAKE_CURRENT_BINARY_DIR}/install-test")
 set(_iapf_install_prefix "${_iapf_install_test_dir}/prefix")
@@ -160,6 +159,8 @@ else()
   message(STATUS "iapf: ${IAPF_CONSUMER_EXAMPLE_SOURCE} does not exist yet, "
                  "no install_consumer test (install_tree still runs)")
 endif()
+
+endif()  # IAPF_INSTALL
 
 # Further test groups, one file each (python tools, property tests, ...): tests/cmake/*.cmake.
 file(GLOB _iapf_test_groups CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmake/*.cmake")
