@@ -49,6 +49,7 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)  # target `fcl` (no namespace); brings ccd (and octomap) itself
+find_package(Threads REQUIRED)  # the Simulator's thread pool (thread_pool.hpp)
 
 # ---------------------------------------------------------------------------------------------
 # The library: header-only, so everything here is a usage requirement of consumers. Only what a
@@ -60,7 +61,7 @@ target_include_directories(iapf INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(iapf INTERFACE cxx_std_17)
-target_link_libraries(iapf INTERFACE Eigen3::Eigen fcl)
+target_link_libraries(iapf INTERFACE Eigen3::Eigen fcl Threads::Threads)
 
 # ---------------------------------------------------------------------------------------------
 # Flags for the targets we build ourselves (tests, CLI, bench). Call on each such target.

@@ -1,6 +1,9 @@
 // Umbrella header: the whole iapf library (header-only; needs Eigen 3 and FCL).
 #pragma once
 
+#include "iapf/box.hpp"
+#include "iapf/box_tree.hpp"
+#include "iapf/broadphase.hpp"
 #include "iapf/consensus.hpp"
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
@@ -12,8 +15,11 @@
 #include "iapf/graph.hpp"
 #include "iapf/metrics.hpp"
 #include "iapf/obstacles.hpp"
+#include "iapf/proximity.hpp"
 #include "iapf/scenario.hpp"
 #include "iapf/simulator.hpp"
+#include "iapf/spatial_grid.hpp"
+#include "iapf/thread_pool.hpp"
 #include "iapf/types.hpp"
 #include "iapf/validation.hpp"
 #include "iapf/version.hpp"

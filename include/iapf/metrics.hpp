@@ -14,18 +14,13 @@
 #include "iapf/controller.hpp"
 #include "iapf/graph.hpp"
 #include "iapf/obstacles.hpp"
+#include "iapf/proximity.hpp"
 #include "iapf/scenario.hpp"
 #include "iapf/types.hpp"
 
 namespace iapf {
 
-/// Closest pair of UAVs at one instant.
-template <class S>
-struct Separation {
-  S distance = std::numeric_limits<S>::infinity();
-  int uav_a = -1, uav_b = -1;  ///< ids (1-based)
-};
-
+/// Closest UAV pair now, by scanning every pair (ties: the lexicographically first pair).
 template <class S>
 Separation<S> min_separation(Span<const AgentState<S>> states) noexcept {
   Separation<S> best;
@@ -37,20 +32,14 @@ Separation<S> min_separation(Span<const AgentState<S>> states) noexcept {
   return best;
 }
 
-/// Smallest signed distance from a UAV to an obstacle surface at one instant (< 0: inside).
-template <class S>
-struct Clearance {
-  S distance = std::numeric_limits<S>::infinity();
-  int uav = -1;       ///< id (1-based)
-  int obstacle = -1;  ///< index (0-based, as in the scenario's list)
-};
-
+/// Smallest signed distance from a UAV to an obstacle surface now, by scanning every pair.
 template <class S>
 Clearance<S> min_clearance(Span<const AgentState<S>> states,
                            Span<const Obstacle<S>> obstacles) noexcept {
   Clearance<S> best;
   for (std::size_t i = 0; i < states.size(); ++i)
     for (std::size_t o = 0; o < obstacles.size(); ++o) {
+      if (!detail::all_finite(states[i].position)) break;  // at no distance from anything
       const S d = closest_surface_point(obstacles[o], states[i].position).signed_distance;
       if (d < best.distance) best = {d, static_cast<int>(i) + 1, static_cast<int>(o)};
     }
@@ -70,7 +59,7 @@ class RunStatistics {
     observe(t, states, targets, min_separation(states), min_clearance(states, obstacles));
   }
   /// The same, with this instant's min_separation() and min_clearance() already computed (e.g.
-  /// by FormationMetrics::observe(), so that the O(n^2) scan runs once per step).
+  /// by the Simulator's broadphase, so that no all-pairs scan runs).
   void observe(S t, Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
                const Separation<S>& sep, const Clearance<S>& cl) noexcept {
     if (sep.distance < separation_.distance) {
@@ -280,10 +269,11 @@ struct InstantMetrics {
 };
 
 /// Streaming metrics of a run (docs/metrics.md). Construct from the scenario (this allocates,
-/// once), then call observe() at every simulated time in increasing order: each call is O(n^2 +
-/// n m) (all UAV pairs, all UAV-obstacle pairs), allocates nothing and keeps O(n^2 + n m) state,
-/// whatever the length of the run. The queries are valid after any number of observations and
-/// refer to the run so far, as if it ended at the last observed time.
+/// once), then call observe() at every simulated time in increasing order: each call allocates
+/// nothing (unless more than n pairs are simultaneously closer than the safety distance, or inside
+/// an obstacle) and keeps O(n + m + edges) state besides the graph's two dense n x n matrices
+/// (for lyapunov()), whatever the length of the run. The queries are valid after any number of
+/// observations and refer to the run so far, as if it ended at the last observed time.
 ///
 /// Every metric is defined from the states alone (positions, velocities, the scenario's offsets,
 /// expected velocities, targets, graph and obstacles), never from the algorithm that flew them.
@@ -318,12 +308,13 @@ class FormationMetrics {
         if (i != j && adjacency_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > S(0))
           expected_distance_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
               sc.expected_distance_between(i, j);
-    const std::size_t pairs = n_ * (n_ > 0 ? n_ - 1 : 0) / 2;
-    linked_.reserve(pairs);
     for (std::size_t i = 0; i < n_; ++i)
-      for (std::size_t j = i + 1; j < n_; ++j) linked_.push_back(linked(i, j) ? 1 : 0);
-    pair_close_.assign(pairs, 0);
-    obstacle_inside_.assign(n_ * m_, 0);
+      for (std::size_t j = i + 1; j < n_; ++j)
+        if (linked(i, j))
+          edges_.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+    close_before_.reserve(n_);
+    inside_before_.reserve(n_);
+    scan_.reserve(n_, m_);
     stagnation_.assign(n_, StagnationRecord<S>{});
     slow_since_.assign(n_, std::optional<S>{});
     slow_position_.assign(n_, Vec3<S>::Zero());
@@ -337,22 +328,11 @@ class FormationMetrics {
                             Span<const Obstacle<S>> obstacles) const noexcept {
     InstantMetrics<S> m;
     const std::size_t n = states.size() < n_ ? states.size() : n_;
-    std::size_t p = 0;
-    for (std::size_t i = 0; i < n_; ++i)
-      for (std::size_t j = i + 1; j < n_; ++j, ++p) {
-        if (i >= n || j >= n) continue;
-        const S d = (states[i].position - states[j].position).norm();
-        if (d < m.separation.distance)
-          m.separation = {d, static_cast<int>(i) + 1, static_cast<int>(j) + 1};
-        if (linked_[p]) edge_errors(i, j, states, m);
-      }
     const std::size_t no = obstacles.size() < m_ ? obstacles.size() : m_;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t o = 0; o < no; ++o) {
-        const S d = closest_surface_point(obstacles[o], states[i].position).signed_distance;
-        if (d < m.clearance.distance)
-          m.clearance = {d, static_cast<int>(i) + 1, static_cast<int>(o)};
-      }
+    m.separation = min_separation(Span<const AgentState<S>>(states.data(), n));
+    m.clearance = min_clearance(Span<const AgentState<S>>(states.data(), n),
+                                Span<const Obstacle<S>>(obstacles.data(), no));
+    edge_errors(Span<const AgentState<S>>(states.data(), n), m);
     return m;
   }
 
@@ -381,46 +361,46 @@ class FormationMetrics {
   // ---- streaming ----------------------------------------------------------------------------
 
   /// Takes the state at time t (t increasing from call to call): `states` in UAV order, the
-  /// obstacles at time t in scenario order.
+  /// obstacles at time t in scenario order. Scans every pair (O(n^2 + n m)); the Simulator
+  /// passes its broadphase's Proximity to the overload below instead.
   void observe(S t, Span<const AgentState<S>> states, Span<const Obstacle<S>> obstacles) noexcept {
+    const std::size_t n = states.size() < n_ ? states.size() : n_;
+    const std::size_t no = obstacles.size() < m_ ? obstacles.size() : m_;
+    all_pairs_proximity(Span<const AgentState<S>>(states.data(), n),
+                        Span<const Obstacle<S>>(obstacles.data(), no), safety_distance_, scan_);
+    observe(t, states, scan_);
+  }
+
+  /// The same with this instant's proximity already computed (all_pairs_proximity() or the
+  /// broadphase, with safety_distance()): O(n + edges + m + close pairs).
+  void observe(S t, Span<const AgentState<S>> states, const Proximity<S>& px) noexcept {
     if (observations_ == 0) first_time_ = t;
     last_time_ = t;
     ++observations_;
     InstantMetrics<S> now;
     const std::size_t n = states.size() < n_ ? states.size() : n_;
 
-    // UAV pairs: separation, collision episodes, Eq. 30 on the edges.
-    std::size_t p = 0;
-    for (std::size_t i = 0; i < n_; ++i)
-      for (std::size_t j = i + 1; j < n_; ++j, ++p) {
-        if (i >= n || j >= n) continue;
-        const S d = (states[i].position - states[j].position).norm();
-        if (d < now.separation.distance)
-          now.separation = {d, static_cast<int>(i) + 1, static_cast<int>(j) + 1};
-        const unsigned char close = d < safety_distance_ ? 1 : 0;
-        if (close && !pair_close_[p]) enter(uav_uav_, t);
-        pair_close_[p] = close;
-        if (linked_[p]) edge_errors(i, j, states, now);
-      }
+    // UAV pairs: separation, collision episodes (entries into distance < safety_distance).
+    now.separation = px.separation;
     if (now.separation.distance < separation_.distance) {
       separation_ = now.separation;
       separation_time_ = t;
     }
+    enter(uav_uav_, t, count_new(px.close_pairs, close_before_));
+    close_before_.assign(px.close_pairs.begin(), px.close_pairs.end());
+    edge_errors(Span<const AgentState<S>>(states.data(), n), now);
 
     // UAV-obstacle pairs: clearance (overall and per obstacle), encounters, collision episodes.
-    const std::size_t no = obstacles.size() < m_ ? obstacles.size() : m_;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t o = 0; o < no; ++o) {
-        const S d = closest_surface_point(obstacles[o], states[i].position).signed_distance;
-        if (d < now.clearance.distance)
-          now.clearance = {d, static_cast<int>(i) + 1, static_cast<int>(o)};
-        if (d < obstacle_min_[o].distance) obstacle_min_[o] = {d, static_cast<int>(i) + 1, t};
-        if (d <= encounter_distance_) last_encounter_ = t;
-        const unsigned char inside = d <= S(0) ? 1 : 0;
-        unsigned char& was = obstacle_inside_[i * m_ + o];
-        if (inside && !was) enter(uav_obstacle_, t);
-        was = inside;
-      }
+    now.clearance = px.clearance;
+    const std::size_t no = px.obstacle_nearest.size() < m_ ? px.obstacle_nearest.size() : m_;
+    for (std::size_t o = 0; o < no; ++o) {
+      const Nearest<S>& nb = px.obstacle_nearest[o];
+      if (nb.index >= 0 && nb.distance < obstacle_min_[o].distance)
+        obstacle_min_[o] = {nb.distance, nb.index + 1, t};
+    }
+    if (now.clearance.distance <= encounter_distance_) last_encounter_ = t;
+    enter(uav_obstacle_, t, count_new(px.inside_pairs, inside_before_));
+    inside_before_.assign(px.inside_pairs.begin(), px.inside_pairs.end());
     if (now.clearance.distance < clearance_.distance) {
       clearance_ = now.clearance;
       clearance_time_ = t;
@@ -503,18 +483,24 @@ class FormationMetrics {
   S safety_distance() const noexcept { return safety_distance_; }
 
  private:
-  void edge_errors(std::size_t i, std::size_t j, Span<const AgentState<S>> states,
-                   InstantMetrics<S>& m) const noexcept {
-    const S fe = ((states[i].position - offsets_[i]) - (states[j].position - offsets_[j])).norm();
-    const S ve = ((states[i].velocity - expected_velocity_[i]) -
-                  (states[j].velocity - expected_velocity_[j]))
-                     .norm();
-    if (!(fe <= m.max_formation_error)) m.max_formation_error = fe;  // NaN propagates
-    if (!(ve <= m.max_velocity_error)) m.max_velocity_error = ve;
+  /// Eq. 30's largest errors over the graph edges, in the edges' (lexicographic) order.
+  void edge_errors(Span<const AgentState<S>> states, InstantMetrics<S>& m) const noexcept {
+    for (const IndexPair& e : edges_) {
+      const std::size_t i = e.first, j = e.second;
+      if (j >= states.size()) continue;
+      const S fe = ((states[i].position - offsets_[i]) - (states[j].position - offsets_[j])).norm();
+      const S ve = ((states[i].velocity - expected_velocity_[i]) -
+                    (states[j].velocity - expected_velocity_[j]))
+                       .norm();
+      if (!(fe <= m.max_formation_error)) m.max_formation_error = fe;  // NaN propagates
+      if (!(ve <= m.max_velocity_error)) m.max_velocity_error = ve;
+    }
   }
 
-  static void enter(EpisodeCount<S>& e, S t) noexcept {
-    if (e.count++ == 0) e.first_time = t;
+  static void enter(EpisodeCount<S>& e, S t, std::size_t entries) noexcept {
+    if (entries == 0) return;
+    if (e.count == 0) e.first_time = t;
+    e.count += entries;
   }
 
   static void track(bool ok, std::optional<S>& since, S t) noexcept {
@@ -539,13 +525,14 @@ class FormationMetrics {
   S encounter_distance_ = S(0), arrival_tolerance_ = S(1), safety_distance_ = S(0);
   std::vector<Vec3<S>> offsets_, expected_velocity_, targets_;
   MatrixX<S> adjacency_, expected_distance_;
-  std::vector<unsigned char> linked_;  ///< per unordered pair i < j, in loop order
+  std::vector<IndexPair> edges_;  ///< graph edges i < j (a_ij > 0 or a_ji > 0), sorted
 
   // State.
   std::size_t observations_ = 0;
   S first_time_ = S(0), last_time_ = S(0);
   InstantMetrics<S> current_;
-  std::vector<unsigned char> pair_close_, obstacle_inside_;
+  std::vector<IndexPair> close_before_, inside_before_;  ///< the previous observation's lists
+  Proximity<S> scan_;                                    ///< buffer of the all-pairs observe()
   std::vector<std::optional<S>> slow_since_;
   std::vector<Vec3<S>> slow_position_;
   std::vector<StagnationRecord<S>> stagnation_;

@@ -24,6 +24,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "iapf/box.hpp"
 #include "iapf/types.hpp"
 
 namespace iapf {
@@ -49,6 +50,24 @@ struct Obstacle {
   /// v_o of Eq. 18 [m/s].
   S speed() const noexcept { return velocity.norm(); }
 };
+
+/// The smallest axis-aligned box holding the solid (the broadphase's bounding volume): sphere
+/// centre +- R; cylinder base disk +- R in x, y and [z, z + H]; hemisphere +- R in x, y and
+/// [z, z + R] (the dome stands on its base).
+template <class S>
+Box3<S> bounding_box(const Obstacle<S>& o) noexcept {
+  const Vec3<S> r(o.radius, o.radius, o.radius);
+  switch (o.shape) {
+    case ObstacleShape::cylinder:
+      return {o.position - Vec3<S>(o.radius, o.radius, S(0)),
+              o.position + Vec3<S>(o.radius, o.radius, o.height)};
+    case ObstacleShape::hemisphere:
+      return {o.position - Vec3<S>(o.radius, o.radius, S(0)), o.position + r};
+    case ObstacleShape::sphere:
+    default:
+      return {o.position - r, o.position + r};
+  }
+}
 
 /// Result of a surface query.
 template <class S>

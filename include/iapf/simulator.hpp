@@ -1,17 +1,29 @@
 // Steps every UAV of a scenario with the same per-UAV Controller, exactly as each UAV would run it
 // on board: from its own state, the time-stamped messages of its graph neighbours, the UAVs within
-// sensing range and the obstacles. Synchronous update: all controls of a step are computed from the
-// same snapshot, then every UAV is integrated (Eq. 2). No I/O; recording is the caller's.
+// sensing range and the obstacles it senses. Synchronous update: all controls of a step are
+// computed from the same snapshot, then every UAV is integrated (Eq. 2). No I/O; recording is the
+// caller's.
+//
+// Scale. A broadphase (broadphase.hpp) hands each controller only the obstacles within d_omax and
+// the UAVs within sensing range, and serves the run metrics' nearest-body queries, so a step costs
+// O(n log m + n k) instead of O(n^2 + n m). UAVs are stepped in parallel on a fixed thread pool.
+// Neither changes a single bit of the result: every controller sees the same inputs in the same
+// order as with all-pairs scanning on one thread (SimulatorOptions; tested).
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "iapf/broadphase.hpp"
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
 #include "iapf/metrics.hpp"
+#include "iapf/proximity.hpp"
 #include "iapf/scenario.hpp"
+#include "iapf/thread_pool.hpp"
 
 namespace iapf {
 
@@ -31,18 +43,32 @@ class ScenarioError : public std::invalid_argument {
   ConfigIssues issues_;
 };
 
+/// How a Simulator computes, never what: every choice gives bit-identical trajectories and metrics.
+struct SimulatorOptions {
+  /// Threads stepping the UAVs, the caller's included; 0: std::thread::hardware_concurrency().
+  unsigned threads = 1;
+  /// true: grid and bounding-volume-tree culling; false: every UAV checks every UAV and obstacle
+  /// (the O(n^2 + n m) reference the broadphase is tested against).
+  bool broadphase = true;
+};
+
 template <class S>
 class Simulator {
  public:
   /// Validates the scenario (throws ScenarioError listing every problem) and sets up one
   /// Controller per UAV. All buffers are sized here: step() allocates nothing.
-  explicit Simulator(Scenario<S> scenario) : sc_(std::move(scenario)) {
+  explicit Simulator(Scenario<S> scenario, SimulatorOptions options = {})
+      : sc_(std::move(scenario)), options_(options) {
     ConfigIssues issues = validate(sc_);
     if (!issues.empty()) throw ScenarioError(std::move(issues));
-    const std::size_t n = sc_.size();
+    const std::size_t n = sc_.size(), m = sc_.obstacles.size();
     controllers_.reserve(n);
-    for (std::size_t k = 0; k < n; ++k)
+    std::size_t max_links = 0;
+    for (std::size_t k = 0; k < n; ++k) {
       controllers_.emplace_back(sc_.controller, make_setup(sc_, k));
+      const std::size_t l = controllers_.back().setup().links.size();
+      max_links = l > max_links ? l : max_links;
+    }
     states_.resize(n);
     targets_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -51,14 +77,35 @@ class Simulator {
     }
     next_.resize(n);
     outputs_.resize(n);
-    inboxes_.resize(n);
-    sensed_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      inboxes_[k].reserve(controllers_[k].setup().links.size());
-      sensed_[k].reserve(n);
+    obstacles_.resize(m);
+    moving_.resize(m);
+    for (std::size_t o = 0; o < m; ++o) moving_[o] = sc_.obstacles[o].moving ? 1 : 0;
+
+    pool_ = std::make_unique<ThreadPool>(options_.threads);
+    scratch_.resize(pool_->size());
+    for (Scratch& w : scratch_) {
+      w.inbox.reserve(max_links);
+      w.sensed.reserve(n);
+      w.near_obstacles.reserve(m);
+      w.ids.reserve(n > m ? n : m);
     }
-    obstacles_.resize(sc_.obstacles.size());
-    update_obstacles();
+    uav_chunks_ = (n + kUavChunk - 1) / kUavChunk;
+    obstacle_chunks_ = (m + kObstacleChunk - 1) / kObstacleChunk;
+    close_chunks_.resize(uav_chunks_);
+    for (auto& c : close_chunks_) c.reserve(kUavChunk);
+    inside_chunks_.resize(obstacle_chunks_);
+    for (auto& c : inside_chunks_) c.reserve(kObstacleChunk);
+    proximity_.reserve(n, m);
+    proximity_.uav_nearest.resize(n);
+    proximity_.obstacle_nearest.resize(m);
+
+    reach_ = sc_.controller.algorithm == Algorithm::classic_apf
+                 ? sc_.controller.classic.influence_distance
+                 : sc_.controller.repulsive.d_max;
+    range_ = sc_.effective_sensing_range();
+    for (std::size_t o = 0; o < m; ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
+    if (options_.broadphase)
+      broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_);
     stats_ = RunStatistics<S>(n, sc_.stop.arrival_tolerance, sc_.stop.arrival_speed);
     metrics_ = FormationMetrics<S>(sc_);
     compute_controls();
@@ -68,12 +115,23 @@ class Simulator {
   /// Advances one dt: integrates the controls computed for the current state, then computes the
   /// controls for the new state (so states(), outputs() and obstacles() always belong together).
   void step() noexcept {
-    for (std::size_t k = 0; k < states_.size(); ++k)
-      next_[k] = integrate(states_[k], outputs_[k].acceleration, sc_.dt, sc_.dynamics);
-    states_.swap(next_);
     ++steps_;
     time_ = static_cast<S>(steps_) * sc_.dt;  // no drift from repeated addition
-    update_obstacles();
+    pool_->run(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned) {
+      if (c < uav_chunks_) {
+        const std::size_t end = chunk_end(c, kUavChunk, states_.size());
+        for (std::size_t k = c * kUavChunk; k < end; ++k)
+          next_[k] = integrate(states_[k], outputs_[k].acceleration, sc_.dt, sc_.dynamics);
+      } else {
+        const std::size_t b = c - uav_chunks_;
+        const std::size_t end = chunk_end(b, kObstacleChunk, obstacles_.size());
+        for (std::size_t o = b * kObstacleChunk; o < end; ++o)
+          obstacles_[o] = sc_.obstacles[o].at(time_);
+      }
+    });
+    states_.swap(next_);
+    if (options_.broadphase)
+      broadphase_.update_obstacles(Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size()));
     compute_controls();
     observe();
   }
@@ -81,6 +139,9 @@ class Simulator {
   S time() const noexcept { return time_; }
   std::size_t step_count() const noexcept { return steps_; }
   const Scenario<S>& scenario() const noexcept { return sc_; }
+  const SimulatorOptions& options() const noexcept { return options_; }
+  /// Threads actually used (options().threads resolved).
+  unsigned threads() const noexcept { return pool_->size(); }
   const std::vector<AgentState<S>>& states() const noexcept { return states_; }
   const std::vector<ControlOutput<S>>& outputs() const noexcept { return outputs_; }
   /// Obstacles at the current time (moving ones at their current position and velocity).
@@ -89,6 +150,8 @@ class Simulator {
   /// Streaming run metrics (docs/metrics.md), observed at every step unless
   /// scenario().metrics.enabled is false (then only its per-instant functions are meaningful).
   const FormationMetrics<S>& metrics() const noexcept { return metrics_; }
+  /// Who was close to whom at the current time (what statistics() and metrics() consumed).
+  const Proximity<S>& proximity() const noexcept { return proximity_; }
   const Controller<S>& controller(std::size_t k) const noexcept { return controllers_[k]; }
 
   /// True when the run should end: duration reached, or every UAV arrived (if so configured).
@@ -99,63 +162,124 @@ class Simulator {
   }
 
  private:
-  void update_obstacles() noexcept {
-    for (std::size_t o = 0; o < obstacles_.size(); ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
+  static constexpr std::size_t kUavChunk = 64;        // UAVs per parallel work item
+  static constexpr std::size_t kObstacleChunk = 256;  // obstacles per parallel work item
+
+  /// Per-thread buffers for one UAV's inputs (reused, sized at set-up).
+  struct Scratch {
+    std::vector<NeighbourMessage<S>> inbox;
+    std::vector<SensedUav<S>> sensed;
+    std::vector<Obstacle<S>> near_obstacles;
+    std::vector<std::uint32_t> ids;
+  };
+
+  static std::size_t chunk_end(std::size_t c, std::size_t size, std::size_t total) noexcept {
+    const std::size_t end = (c + 1) * size;
+    return end < total ? end : total;
   }
 
+  /// The controls of every UAV and, in the same pass, the per-body proximity queries.
   void compute_controls() noexcept {
-    const std::size_t n = states_.size();
-    const S range = sc_.effective_sensing_range();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Controller<S>& ctl = controllers_[i];
-      auto& inbox = inboxes_[i];
-      inbox.clear();
-      for (const Link<S>& l : ctl.setup().links) {
-        const std::size_t j = static_cast<std::size_t>(l.neighbour - 1);
-        NeighbourMessage<S> m;
-        m.sender = l.neighbour;
-        m.stamp = time_;  // assumption 2: no delay, no loss
-        m.state = states_[j];
-        m.formation_offset = sc_.uavs[j].formation_offset;
-        m.expected_velocity = sc_.uavs[j].expected_velocity;
-        inbox.push_back(m);  // within reserved capacity: no allocation
+    if (options_.broadphase)
+      broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
+    pool_->run(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned worker) {
+      if (c < uav_chunks_) {
+        Scratch& w = scratch_[worker];
+        const std::size_t end = chunk_end(c, kUavChunk, states_.size());
+        close_chunks_[c].clear();
+        for (std::size_t i = c * kUavChunk; i < end; ++i) {
+          outputs_[i] = control(i, w);
+          if (options_.broadphase)
+            proximity_.uav_nearest[i] =
+                broadphase_.nearest_uav(Span<const AgentState<S>>(states_.data(), states_.size()),
+                                        i, sc_.safety_distance, close_chunks_[c]);
+        }
+      } else if (options_.broadphase) {
+        const std::size_t b = c - uav_chunks_;
+        const std::size_t end = chunk_end(b, kObstacleChunk, obstacles_.size());
+        inside_chunks_[b].clear();
+        for (std::size_t o = b * kObstacleChunk; o < end; ++o)
+          proximity_.obstacle_nearest[o] = broadphase_.nearest_uav(
+              obstacles_[o], static_cast<std::uint32_t>(o), inside_chunks_[b]);
       }
-      auto& sensed = sensed_[i];
-      sensed.clear();
-      for (std::size_t j = 0; j < n; ++j)
-        if (j != i && (states_[j].position - states_[i].position).norm() <= range)
-          sensed.push_back({static_cast<int>(j) + 1, states_[j].position});
-      ControlInput<S> in;
-      in.time = time_;
-      in.self = states_[i];
-      in.messages = Span<const NeighbourMessage<S>>(inbox.data(), inbox.size());
-      in.sensed_uavs = Span<const SensedUav<S>>(sensed.data(), sensed.size());
-      in.obstacles = Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size());
-      outputs_[i] = ctl.step(in);
+    });
+  }
+
+  /// UAV i's control input, assembled as on board, and its Controller's step.
+  ControlOutput<S> control(std::size_t i, Scratch& w) const noexcept {
+    const Controller<S>& ctl = controllers_[i];
+    const Vec3<S>& xi = states_[i].position;
+    w.inbox.clear();
+    for (const Link<S>& l : ctl.setup().links) {
+      const std::size_t j = static_cast<std::size_t>(l.neighbour - 1);
+      NeighbourMessage<S> m;
+      m.sender = l.neighbour;
+      m.stamp = time_;  // assumption 2: no delay, no loss
+      m.state = states_[j];
+      m.formation_offset = sc_.uavs[j].formation_offset;
+      m.expected_velocity = sc_.uavs[j].expected_velocity;
+      w.inbox.push_back(m);  // within reserved capacity: no allocation
     }
+    w.sensed.clear();
+    const auto sense = [&](std::size_t j) {
+      if (j != i && (states_[j].position - xi).norm() <= range_)
+        w.sensed.push_back({static_cast<int>(j) + 1, states_[j].position});
+    };
+    ControlInput<S> in;
+    if (options_.broadphase) {
+      w.ids.clear();
+      broadphase_.uavs_near(xi, range_, i, w.ids);
+      for (std::uint32_t j : w.ids) sense(j);
+      w.ids.clear();
+      broadphase_.obstacles_near(xi, reach_, w.ids);
+      w.near_obstacles.clear();
+      for (std::uint32_t o : w.ids) w.near_obstacles.push_back(obstacles_[o]);
+      in.obstacles = Span<const Obstacle<S>>(w.near_obstacles.data(), w.near_obstacles.size());
+    } else {
+      for (std::size_t j = 0; j < states_.size(); ++j) sense(j);
+      in.obstacles = Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size());
+    }
+    in.time = time_;
+    in.self = states_[i];
+    in.messages = Span<const NeighbourMessage<S>>(w.inbox.data(), w.inbox.size());
+    in.sensed_uavs = Span<const SensedUav<S>>(w.sensed.data(), w.sensed.size());
+    return ctl.step(in);
   }
 
   void observe() noexcept {
     const Span<const AgentState<S>> states(states_.data(), states_.size());
     const Span<const Vec3<S>> targets(targets_.data(), targets_.size());
     const Span<const Obstacle<S>> obstacles(obstacles_.data(), obstacles_.size());
-    if (sc_.metrics.enabled) {  // one O(n^2 + n m) scan serves both accumulators
-      metrics_.observe(time_, states, obstacles);
-      stats_.observe(time_, states, targets, metrics_.current().separation,
-                     metrics_.current().clearance);
+    if (options_.broadphase) {  // per-body results from compute_controls(), merged in order
+      proximity_.close_pairs.clear();
+      for (const auto& c : close_chunks_)
+        proximity_.close_pairs.insert(proximity_.close_pairs.end(), c.begin(), c.end());
+      proximity_.inside_pairs.clear();
+      for (const auto& c : inside_chunks_)
+        proximity_.inside_pairs.insert(proximity_.inside_pairs.end(), c.begin(), c.end());
+      detail::reduce_proximity(proximity_);
     } else {
-      stats_.observe(time_, states, targets, obstacles);
+      all_pairs_proximity(states, obstacles, sc_.safety_distance, proximity_);
     }
+    if (sc_.metrics.enabled) metrics_.observe(time_, states, proximity_);
+    stats_.observe(time_, states, targets, proximity_.separation, proximity_.clearance);
   }
 
   Scenario<S> sc_;
+  SimulatorOptions options_;
   std::vector<Controller<S>> controllers_;
   std::vector<AgentState<S>> states_, next_;
   std::vector<Vec3<S>> targets_;
   std::vector<ControlOutput<S>> outputs_;
-  std::vector<std::vector<NeighbourMessage<S>>> inboxes_;
-  std::vector<std::vector<SensedUav<S>>> sensed_;
   std::vector<Obstacle<S>> obstacles_;
+  std::vector<char> moving_;
+  S reach_ = S(0), range_ = S(0);
+  std::unique_ptr<ThreadPool> pool_;
+  std::vector<Scratch> scratch_;
+  std::size_t uav_chunks_ = 0, obstacle_chunks_ = 0;
+  std::vector<std::vector<IndexPair>> close_chunks_, inside_chunks_;
+  Broadphase<S> broadphase_;
+  Proximity<S> proximity_;
   RunStatistics<S> stats_;
   FormationMetrics<S> metrics_;
   std::size_t steps_ = 0;

@@ -1,0 +1,158 @@
+// Broadphase and neighbour search of the simulator: which obstacles can act on a UAV (within
+// d_omax of its surface, Eq. 16), which UAVs it senses (N_bar_i(t) of Eq. 27), and the exact
+// nearest-body queries behind the run metrics. UAVs live in a hashed grid rebuilt every step
+// (spatial_grid.hpp); obstacles in two bounding-volume trees (box_tree.hpp): the static ones built
+// once, the moving ones rebuilt every step from their current boxes.
+//
+// Culling is conservative: a body is dropped only when a lower bound of its distance (box
+// distance) exceeds the query radius plus a rounding slack (box.hpp), and every candidate then
+// gets the exact test the all-pairs code applies. Candidates are handed out in index order, so
+// sums over them run in the same order as over the full lists and results are bit-identical to
+// the all-pairs simulation (tested).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "iapf/box_tree.hpp"
+#include "iapf/obstacles.hpp"
+#include "iapf/proximity.hpp"
+#include "iapf/spatial_grid.hpp"
+#include "iapf/types.hpp"
+
+namespace iapf {
+
+template <class S>
+class Broadphase {
+ public:
+  /// n UAVs, m obstacles, `moving[o]` true for the obstacles that move. Builds the static tree.
+  void reset(std::size_t n, Span<const Obstacle<S>> obstacles, const std::vector<char>& moving) {
+    grid_.reserve(n);
+    moving_ = moving;
+    any_moving_ = std::find(moving.begin(), moving.end(), char(1)) != moving.end();
+    static_tree_.reserve(obstacles.size());
+    moving_tree_.reserve(obstacles.size());
+    static_tree_.build(obstacles.size(), [&](std::size_t o) {
+      return moving_[o] ? Box3<S>() : bounding_box(obstacles[o]);
+    });
+    update_obstacles(obstacles);
+  }
+
+  /// Rebuilds the moving obstacles' tree from their current positions.
+  void update_obstacles(Span<const Obstacle<S>> obstacles) {
+    if (!any_moving_) return;
+    moving_tree_.build(obstacles.size(), [&](std::size_t o) {
+      return moving_[o] ? bounding_box(obstacles[o]) : Box3<S>();
+    });
+  }
+
+  /// Rebuilds the UAV grid from the current positions, cells of side `cell` [m].
+  void update_uavs(Span<const AgentState<S>> states, S cell) {
+    grid_.build(
+        states.size(), [&](std::size_t i) -> const Vec3<S>& { return states[i].position; }, cell);
+  }
+
+  /// Appends to `out`, in increasing order, every obstacle whose surface may be within `radius`
+  /// of p (a superset of those that are; the caller applies the exact test).
+  void obstacles_near(const Vec3<S>& p, S radius, std::vector<std::uint32_t>& out) const {
+    const std::size_t first = out.size();
+    const S r = radius + detail::query_slack(radius, p.cwiseAbs().maxCoeff());
+    const auto push = [&](std::size_t o) { out.push_back(static_cast<std::uint32_t>(o)); };
+    static_tree_.for_each_within(p, r, push);
+    if (any_moving_) moving_tree_.for_each_within(p, r, push);
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  }
+
+  /// Appends to `out`, in increasing order, every UAV other than `self` whose position may be
+  /// within `radius` of p.
+  void uavs_near(const Vec3<S>& p, S radius, std::size_t self,
+                 std::vector<std::uint32_t>& out) const {
+    const std::size_t first = out.size();
+    const S r = radius + detail::query_slack(radius, p.cwiseAbs().maxCoeff());
+    grid_.for_each_in_box(Box3<S>::around(p, r), [&](std::size_t j, const Vec3<S>&) {
+      if (j != self) out.push_back(static_cast<std::uint32_t>(j));
+    });
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  }
+
+  /// The UAV nearest to UAV `self` (distance ||x_self - x_j||, ties to the smaller index) and,
+  /// appended to `close` in increasing order, every j > self closer than `safety` to it. Exact:
+  /// the search box grows until it holds the best candidate's whole ball.
+  Nearest<S> nearest_uav(Span<const AgentState<S>> states, std::size_t self, S safety,
+                         std::vector<IndexPair>& close) const {
+    const Vec3<S>& p = states[self].position;
+    if (!detail::all_finite(p)) return {};
+    S r = initial_radius(safety);
+    for (;;) {
+      Nearest<S> best;
+      const std::size_t first = close.size();
+      const Box3<S> box = Box3<S>::around(p, r + detail::query_slack(r, p.cwiseAbs().maxCoeff()));
+      grid_.for_each_in_box(box, [&](std::size_t j, const Vec3<S>& q) {
+        if (j == self) return;
+        const S d = (p - q).norm();
+        if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
+        if (j > self && d < safety)
+          close.emplace_back(static_cast<std::uint32_t>(self), static_cast<std::uint32_t>(j));
+      });
+      if (finished(best, r, box)) {
+        std::sort(close.begin() + static_cast<std::ptrdiff_t>(first), close.end());
+        return best;
+      }
+      close.resize(first);
+      r = grow(best, r);
+    }
+  }
+
+  /// The UAV nearest to the surface of obstacle o (closest_surface_point's signed distance, ties
+  /// to the smaller index) and, appended to `inside` in increasing order, every UAV at signed
+  /// distance <= 0 (as (o, uav)). Exact, by the same growing search around the obstacle's box.
+  Nearest<S> nearest_uav(const Obstacle<S>& obstacle, std::uint32_t o,
+                         std::vector<IndexPair>& inside) const {
+    const Box3<S> body = bounding_box(obstacle);
+    S r = initial_radius(S(0));
+    for (;;) {
+      Nearest<S> best;
+      const std::size_t first = inside.size();
+      const Box3<S> box = body.inflated(r + detail::query_slack(r, body.magnitude()));
+      grid_.for_each_in_box(box, [&](std::size_t j, const Vec3<S>& q) {
+        const S d = closest_surface_point(obstacle, q).signed_distance;
+        if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
+        if (d <= S(0)) inside.emplace_back(o, static_cast<std::uint32_t>(j));
+      });
+      if (finished(best, r, box)) {
+        std::sort(inside.begin() + static_cast<std::ptrdiff_t>(first), inside.end());
+        return best;
+      }
+      inside.resize(first);
+      r = grow(best, r);
+    }
+  }
+
+  const PointGrid<S>& grid() const noexcept { return grid_; }
+
+ private:
+  S initial_radius(S at_least) const noexcept {
+    const S r = S(0.5) * grid_.cell();
+    return r > at_least ? r : at_least;
+  }
+  /// Done when every body at the best distance or closer was inside the box (best <= r), or the
+  /// box held every stored UAV.
+  bool finished(const Nearest<S>& best, S r, const Box3<S>& box) const noexcept {
+    return (best.index >= 0 && best.distance <= r) || grid_.size() == 0 ||
+           box.contains(grid_.bounds());
+  }
+  static S grow(const Nearest<S>& best, S r) noexcept {
+    // The best so far bounds the answer: one more query with that radius settles it.
+    if (best.index >= 0 && best.distance > r && best.distance < std::numeric_limits<S>::max())
+      return best.distance;
+    return S(4) * r;
+  }
+
+  PointGrid<S> grid_;
+  BoxTree<S> static_tree_, moving_tree_;
+  std::vector<char> moving_;
+  bool any_moving_ = false;
+};
+
+}  // namespace iapf

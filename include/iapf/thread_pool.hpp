@@ -1,0 +1,110 @@
+// A fixed pool of worker threads for data-parallel loops over chunks (Simulator). Started once at
+// set-up; run() then allocates nothing, takes no std::function and never throws.
+//
+// Determinism is the caller's contract, made easy here: run(chunks, f) calls f(chunk, worker) once
+// for every chunk in [0, chunks), on some thread, in no fixed order. As long as each chunk writes
+// only its own outputs (and `worker` only selects scratch memory), the results do not depend on
+// the thread count or the schedule: reductions are then done by the caller, in chunk order.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+namespace iapf {
+
+class ThreadPool {
+ public:
+  /// `threads` = total threads including the caller's (0: std::thread::hardware_concurrency()).
+  explicit ThreadPool(unsigned threads = 1) {
+    if (threads == 0) threads = std::thread::hardware_concurrency();
+    if (threads == 0) threads = 1;
+    threads_ = threads;
+    workers_.reserve(threads - 1);
+    for (unsigned w = 1; w < threads; ++w) workers_.emplace_back([this, w] { work(w); });
+  }
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  ~ThreadPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : workers_) t.join();
+  }
+
+  unsigned size() const noexcept { return threads_; }
+
+  /// f(chunk, worker) for every chunk in [0, chunks); worker in [0, size()). Returns when all are
+  /// done. With one chunk or one thread everything runs on the caller, without any locking.
+  /// f must not throw (it runs inside noexcept code on the workers).
+  template <class F>
+  void run(std::size_t chunks, F&& f) noexcept {
+    if (chunks == 0) return;
+    if (threads_ == 1 || chunks == 1) {
+      for (std::size_t c = 0; c < chunks; ++c) f(c, 0u);
+      return;
+    }
+    using Fn = std::remove_reference_t<F>;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = const_cast<void*>(static_cast<const void*>(std::addressof(f)));
+      call_ = [](void* job, std::size_t c, unsigned w) { (*static_cast<Fn*>(job))(c, w); };
+      chunks_ = chunks;
+      next_.store(0, std::memory_order_relaxed);
+      busy_ = static_cast<unsigned>(workers_.size());
+      ++generation_;
+    }
+    wake_.notify_all();
+    drain(0);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return busy_ == 0; });
+    job_ = nullptr;
+  }
+
+ private:
+  void drain(unsigned worker) noexcept {
+    for (;;) {
+      const std::size_t c = next_.fetch_add(1, std::memory_order_relaxed);
+      if (c >= chunks_) return;
+      call_(job_, c, worker);
+    }
+  }
+
+  void work(unsigned worker) {
+    unsigned long seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      drain(worker);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (--busy_ == 0) done_.notify_one();
+      }
+    }
+  }
+
+  unsigned threads_ = 1;
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  bool stop_ = false;
+  unsigned long generation_ = 0;
+  unsigned busy_ = 0;
+  void* job_ = nullptr;
+  void (*call_)(void*, std::size_t, unsigned) = nullptr;
+  std::size_t chunks_ = 0;
+  std::atomic<std::size_t> next_{0};
+};
+
+}  // namespace iapf

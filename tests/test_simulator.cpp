@@ -1,0 +1,326 @@
+// The simulator at scale: the broadphase (grid + bounding-volume trees) and the thread pool change
+// how a step is computed, never what. Every claim here is an exact (bitwise) equality with the
+// all-pairs, single-thread reference; a tolerance would hide a culled interaction.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <iapf/iapf.hpp>
+#include <limits>
+#include <random>
+#include <vector>
+
+using namespace iapf;
+
+namespace {
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+bool same_bits(const Vec3<double>& a, const Vec3<double>& b) {
+  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
+}
+
+/// A crowded world: n UAVs and m obstacles in a cube of side `side`, so that most UAVs sense
+/// others and many fly through obstacle fields; a ring graph i +- 1, i +- 2; one obstacle in four
+/// moving. Seeded: the same scenario on every run.
+Scenario<double> crowded(std::size_t n, std::size_t m, double side, Algorithm algorithm,
+                         unsigned seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(0, side);
+  Scenario<double> sc;
+  sc.controller.algorithm = algorithm;
+  sc.controller.repulsive.d_min = 2;
+  sc.controller.repulsive.d_max = 20;
+  sc.controller.classic.influence_distance = 20;
+  sc.controller.inter_uav.d_min = 3;
+  sc.controller.inter_uav.d_max = 60;
+  sc.controller.inter_uav.inner_region = InnerRegion::barrier;
+  sc.controller.inter_uav.attraction = InterUavAttraction::deviation;
+  sc.controller.unlinked_weight = 1;
+  sc.controller.velocity_damping = 0.5;
+  sc.controller.scales.length_unit = 10;
+  sc.dynamics.max_speed = 10;
+  sc.dt = 0.05;
+  sc.duration = 1e6;
+  sc.safety_distance = 4;  // some pairs come closer: collision episodes get exercised
+  sc.stop.when_all_arrived = false;
+  for (std::size_t o = 0; o < m; ++o) {
+    ObstacleTrack<double> t;
+    t.body.shape = static_cast<ObstacleShape>(o % 3);
+    t.body.radius = 4 + 4 * static_cast<double>(o % 4);
+    t.body.height = side / 2;
+    t.body.position = {u(g), u(g), t.body.shape == ObstacleShape::sphere ? u(g) : 0.0};
+    if (o % 4 == 0) {
+      t.moving = true;
+      t.end = t.body.position + Vec3<double>(60, -40, 10);
+      t.speed = 6;
+    }
+    sc.obstacles.push_back(t);
+  }
+  while (sc.uavs.size() < n) {
+    UavSpec<double> s;
+    s.start.position = {u(g), u(g), 5 + u(g)};
+    s.start.velocity = {1, 0.5, 0};
+    s.target = s.start.position + Vec3<double>(-150, 80, 0);
+    bool ok = true;
+    for (const auto& other : sc.uavs)
+      ok = ok && (other.start.position - s.start.position).norm() >= 2 * sc.safety_distance;
+    for (const auto& t : sc.obstacles)
+      ok = ok && closest_surface_point(t.at(0), s.start.position).signed_distance > 3 &&
+           (t.moving || closest_surface_point(t.body, s.target).signed_distance > 3);
+    if (!ok) continue;
+    s.formation_offset = s.start.position;
+    sc.uavs.push_back(s);
+  }
+  const auto ni = static_cast<Eigen::Index>(n);
+  sc.adjacency = MatrixX<double>::Zero(ni, ni);
+  for (Eigen::Index i = 0; i < ni; ++i)
+    for (Eigen::Index s : {1, 2}) {
+      const Eigen::Index j = (i + s) % ni;
+      if (j != i) sc.adjacency(i, j) = sc.adjacency(j, i) = 1;
+    }
+  return sc;
+}
+
+/// Steps both simulators `steps` times and requires every state, control output and proximity
+/// result to be the same bits at every step, then the same metrics at the end.
+void require_identical_runs(Simulator<double>& a, Simulator<double>& b, int steps) {
+  long interactions = 0;
+  for (int k = 0; k <= steps; ++k) {
+    if (k > 0) {
+      a.step();
+      b.step();
+    }
+    REQUIRE(a.states().size() == b.states().size());
+    for (std::size_t i = 0; i < a.states().size(); ++i) {
+      INFO("step " << k << ", UAV " << i + 1);
+      REQUIRE(same_bits(a.states()[i].position, b.states()[i].position));
+      REQUIRE(same_bits(a.states()[i].velocity, b.states()[i].velocity));
+      REQUIRE(same_bits(a.outputs()[i].acceleration, b.outputs()[i].acceleration));
+      REQUIRE(a.outputs()[i].barrier == b.outputs()[i].barrier);
+      interactions += a.outputs()[i].repulsive.isZero() ? 0 : 1;
+      interactions += a.outputs()[i].inter_uav.isZero() ? 0 : 1;
+    }
+    const Proximity<double>& pa = a.proximity();
+    const Proximity<double>& pb = b.proximity();
+    INFO("step " << k);
+    REQUIRE(same_bits(pa.separation.distance, pb.separation.distance));
+    REQUIRE(pa.separation.uav_a == pb.separation.uav_a);
+    REQUIRE(pa.separation.uav_b == pb.separation.uav_b);
+    REQUIRE(same_bits(pa.clearance.distance, pb.clearance.distance));
+    REQUIRE(pa.clearance.uav == pb.clearance.uav);
+    REQUIRE(pa.clearance.obstacle == pb.clearance.obstacle);
+    REQUIRE(pa.close_pairs == pb.close_pairs);
+    REQUIRE(pa.inside_pairs == pb.inside_pairs);
+    for (std::size_t o = 0; o < pa.obstacle_nearest.size(); ++o) {
+      REQUIRE(same_bits(pa.obstacle_nearest[o].distance, pb.obstacle_nearest[o].distance));
+      REQUIRE(pa.obstacle_nearest[o].index == pb.obstacle_nearest[o].index);
+    }
+  }
+  CHECK(interactions > 0);  // the comparison covered active repulsive and inter-UAV fields
+  const FormationMetrics<double>& ma = a.metrics();
+  const FormationMetrics<double>& mb = b.metrics();
+  CHECK(same_bits(ma.min_separation_seen().distance, mb.min_separation_seen().distance));
+  CHECK(same_bits(ma.min_clearance_seen().distance, mb.min_clearance_seen().distance));
+  CHECK(ma.uav_uav_collisions().count == mb.uav_uav_collisions().count);
+  CHECK(ma.uav_obstacle_collisions().count == mb.uav_obstacle_collisions().count);
+  CHECK(ma.last_obstacle_encounter() == mb.last_obstacle_encounter());
+  for (std::size_t o = 0; o < ma.obstacle_count(); ++o) {
+    CHECK(same_bits(ma.obstacle_clearance(o).distance, mb.obstacle_clearance(o).distance));
+    CHECK(ma.obstacle_clearance(o).uav == mb.obstacle_clearance(o).uav);
+  }
+  CHECK(same_bits(a.statistics().min_separation_seen().distance,
+                  b.statistics().min_separation_seen().distance));
+}
+
+}  // namespace
+
+TEST_CASE("the broadphase changes no bit of a run: states, controls and metrics equal all-pairs",
+          "[simulator][broadphase]") {
+  for (Algorithm alg :
+       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus}) {
+    INFO("algorithm " << to_string(alg));
+    const Scenario<double> sc = crowded(90, 60, 260, alg, 11);
+    Simulator<double> reference(sc, {1, false});
+    Simulator<double> culled(sc, {1, true});
+    require_identical_runs(reference, culled, 120);
+  }
+}
+
+TEST_CASE("the broadphase stays exact for the paper's centre-line surface point and FCL distances",
+          "[simulator][broadphase]") {
+  Scenario<double> sc = crowded(60, 40, 220, Algorithm::iapf_consensus, 12);
+  for (auto [rule, backend] :
+       {std::pair{SurfacePointRule::centre_line, DistanceBackend::closed_form},
+        std::pair{SurfacePointRule::closest_point, DistanceBackend::fcl}}) {
+    sc.controller.surface_point = rule;
+    sc.controller.distance_backend = backend;
+    Simulator<double> reference(sc, {1, false});
+    Simulator<double> culled(sc, {1, true});
+    require_identical_runs(reference, culled, 60);
+  }
+}
+
+TEST_CASE("trajectories are bit-identical whatever the thread count", "[simulator][threads]") {
+  const Scenario<double> sc = crowded(300, 120, 400, Algorithm::iapf_consensus, 13);
+  Simulator<double> one(sc, {1, true});
+  REQUIRE(one.threads() == 1);
+  for (unsigned threads : {2u, 3u, 8u}) {
+    INFO(threads << " threads");
+    Simulator<double> many(sc, {threads, true});
+    REQUIRE(many.threads() == threads);
+    Simulator<double> reference(sc, {1, true});
+    require_identical_runs(reference, many, 80);
+  }
+  Simulator<double> all_pairs_threaded(sc, {4, false});
+  require_identical_runs(one, all_pairs_threaded, 40);
+}
+
+TEST_CASE("broadphase proximity equals the all-pairs scan, with ties, coincident, far and NaN UAVs",
+          "[broadphase]") {
+  std::mt19937_64 g(21);
+  std::uniform_real_distribution<double> u(-200, 200);
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::size_t n = 1 + static_cast<std::size_t>(trial * 7 % 97);
+    std::vector<AgentState<double>> states(n);
+    for (auto& s : states) s.position = {u(g), u(g), u(g)};
+    // On a coarse lattice, so that equal distances (ties) are common.
+    if (trial % 3 == 0)
+      for (auto& s : states) s.position = (s.position / 25).array().round().matrix() * 25;
+    if (n > 3) states[1].position = states[2].position;  // coincident pair
+    if (n > 5) states[4].position = {1e7, -3e6, 2e5};    // a far outlier
+    if (n > 7) states[6].position.x() = std::numeric_limits<double>::quiet_NaN();
+    std::vector<Obstacle<double>> obstacles(static_cast<std::size_t>(trial % 11));
+    for (std::size_t o = 0; o < obstacles.size(); ++o) {
+      obstacles[o].shape = static_cast<ObstacleShape>(o % 3);
+      obstacles[o].position = {u(g), u(g), o % 3 == 0 ? u(g) : -100.0};
+      obstacles[o].radius = 5 + 30 * static_cast<double>(o % 4);
+      obstacles[o].height = 150;
+    }
+    const Span<const AgentState<double>> st(states.data(), n);
+    const Span<const Obstacle<double>> ob(obstacles.data(), obstacles.size());
+    const double safety = 30;
+
+    Proximity<double> ref;
+    all_pairs_proximity(st, ob, safety, ref);
+
+    Broadphase<double> bp;
+    bp.reset(n, ob, std::vector<char>(obstacles.size(), 0));
+    bp.update_uavs(st, 40 + 20 * (trial % 4));
+    Proximity<double> px;
+    px.uav_nearest.resize(n);
+    px.obstacle_nearest.resize(obstacles.size());
+    for (std::size_t i = 0; i < n; ++i)
+      px.uav_nearest[i] = bp.nearest_uav(st, i, safety, px.close_pairs);
+    for (std::size_t o = 0; o < obstacles.size(); ++o)
+      px.obstacle_nearest[o] =
+          bp.nearest_uav(obstacles[o], static_cast<std::uint32_t>(o), px.inside_pairs);
+    detail::reduce_proximity(px);
+
+    INFO("trial " << trial << ", n " << n);
+    for (std::size_t i = 0; i < n; ++i) {
+      INFO("UAV " << i);
+      CHECK(same_bits(px.uav_nearest[i].distance, ref.uav_nearest[i].distance));
+      CHECK(px.uav_nearest[i].index == ref.uav_nearest[i].index);
+    }
+    for (std::size_t o = 0; o < obstacles.size(); ++o) {
+      CHECK(same_bits(px.obstacle_nearest[o].distance, ref.obstacle_nearest[o].distance));
+      CHECK(px.obstacle_nearest[o].index == ref.obstacle_nearest[o].index);
+    }
+    CHECK(px.close_pairs == ref.close_pairs);
+    CHECK(px.inside_pairs == ref.inside_pairs);
+    CHECK(px.separation.uav_a == ref.separation.uav_a);
+    CHECK(px.separation.uav_b == ref.separation.uav_b);
+    CHECK(px.clearance.uav == ref.clearance.uav);
+    CHECK(px.clearance.obstacle == ref.clearance.obstacle);
+    // ...and the scan agrees with the metrics' own all-pairs functions.
+    CHECK(same_bits(ref.separation.distance, min_separation(st).distance));
+    CHECK(ref.separation.uav_a == min_separation(st).uav_a);
+    CHECK(ref.separation.uav_b == min_separation(st).uav_b);
+    CHECK(same_bits(ref.clearance.distance, min_clearance(st, ob).distance));
+    CHECK(ref.clearance.uav == min_clearance(st, ob).uav);
+    CHECK(ref.clearance.obstacle == min_clearance(st, ob).obstacle);
+  }
+}
+
+TEST_CASE("a grid box query visits exactly the points in the box, each once", "[broadphase]") {
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-500, 500);
+  std::vector<Vec3<double>> pts(700);
+  for (auto& p : pts) p = {u(g), u(g), u(g) / 10};
+  pts[3] = {1e12, 0, 0};  // a huge spread forces coarser cells
+  PointGrid<double> grid;
+  grid.reserve(pts.size());
+  for (double cell : {7.0, 60.0, 2000.0}) {
+    grid.build(
+        pts.size(), [&](std::size_t i) -> const Vec3<double>& { return pts[i]; }, cell);
+    for (int q = 0; q < 200; ++q) {
+      const Vec3<double> c(u(g), u(g), u(g) / 10);
+      const double r = q % 10 == 0 ? 2e12 : std::abs(u(g)) / 4;
+      const Box3<double> box = Box3<double>::around(c, r);
+      std::vector<std::size_t> got, want;
+      grid.for_each_in_box(box, [&](std::size_t i, const Vec3<double>& p) {
+        CHECK(same_bits(p, pts[i]));
+        if ((box.lo.array() <= p.array()).all() && (p.array() <= box.hi.array()).all())
+          got.push_back(i);
+      });
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if ((box.lo.array() <= pts[i].array()).all() && (pts[i].array() <= box.hi.array()).all())
+          want.push_back(i);
+      std::vector<std::size_t> sorted = got;
+      std::sort(sorted.begin(), sorted.end());
+      CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());  // no duplicates
+      CHECK(sorted == want);
+    }
+  }
+}
+
+TEST_CASE("a box-tree range query returns exactly the boxes within the radius", "[broadphase]") {
+  std::mt19937_64 g(6);
+  std::uniform_real_distribution<double> u(-300, 300);
+  std::vector<Obstacle<double>> obs(333);
+  for (std::size_t o = 0; o < obs.size(); ++o) {
+    obs[o].shape = static_cast<ObstacleShape>(o % 3);
+    obs[o].position = {u(g), u(g), u(g)};
+    obs[o].radius = 1 + std::abs(u(g)) / 20;
+    obs[o].height = std::abs(u(g));
+  }
+  BoxTree<double> tree;
+  tree.reserve(obs.size());
+  tree.build(obs.size(), [&](std::size_t o) {
+    return o % 5 == 0 ? Box3<double>() : bounding_box(obs[o]);  // every 5th left out
+  });
+  for (int q = 0; q < 300; ++q) {
+    const Vec3<double> p(u(g), u(g), u(g));
+    const double r = std::abs(u(g)) / 5;
+    std::vector<std::size_t> got, want;
+    tree.for_each_within(p, r, [&](std::size_t o) { got.push_back(o); });
+    for (std::size_t o = 0; o < obs.size(); ++o)
+      if (o % 5 != 0 && bounding_box(obs[o]).squared_distance(p) <= r * r) want.push_back(o);
+    std::sort(got.begin(), got.end());
+    CHECK(got == want);
+  }
+}
+
+TEST_CASE("an obstacle's bounding box holds its whole surface", "[broadphase]") {
+  std::mt19937_64 g(8);
+  std::uniform_real_distribution<double> u(-100, 100);
+  for (int k = 0; k < 3000; ++k) {
+    Obstacle<double> o;
+    o.shape = static_cast<ObstacleShape>(k % 3);
+    o.position = {u(g), u(g), u(g)};
+    o.radius = 1 + std::abs(u(g)) / 4;
+    o.height = 1 + std::abs(u(g));
+    const Box3<double> box = bounding_box(o);
+    // The closest surface point of any outside point lies on the surface, hence in the box; and
+    // the box distance never exceeds the surface distance (what makes culling conservative).
+    const Vec3<double> p(u(g) * 2, u(g) * 2, u(g) * 2);
+    const SurfacePoint<double> sp = closest_surface_point(o, p);
+    CHECK(box.inflated(1e-9).squared_distance(sp.point) == 0.0);
+    if (sp.signed_distance > 0)
+      CHECK(std::sqrt(box.squared_distance(p)) <= sp.signed_distance + 1e-9);
+  }
+}
