@@ -79,14 +79,50 @@ iapf::Scenario<S> diamond() {
   return sc;
 }
 
+/// A swarm big enough for many parallel work items: 300 UAVs on a 20 m lattice (a ring graph)
+/// flying through 150 obstacles, a third of them moving.
 template <class S>
-bool check(const char* name, iapf::DistanceBackend backend, iapf::SurfacePointRule rule,
-           iapf::Algorithm algorithm) {
+iapf::Scenario<S> swarm() {
+  using iapf::Vec3;
   iapf::Scenario<S> sc = diamond<S>();
+  sc.uavs.clear();
+  sc.obstacles.clear();
+  const int n = 300;
+  for (int k = 0; k < n; ++k) {
+    iapf::UavSpec<S> u;
+    u.start.position = {S(20 * (k % 10)), S(20 * ((k / 10) % 10)), S(30 + 20 * (k / 100))};
+    u.start.velocity = {S(2), S(1), 0};
+    u.target = u.start.position + Vec3<S>(400, 200, 60);  // above every obstacle
+    u.formation_offset = u.start.position;
+    sc.uavs.push_back(u);
+  }
+  sc.adjacency = iapf::MatrixX<S>::Zero(n, n);
+  for (int k = 0; k < n; ++k) sc.adjacency(k, (k + 1) % n) = sc.adjacency((k + 1) % n, k) = 1;
+  for (int o = 0; o < 150; ++o) {
+    iapf::ObstacleTrack<S> t;
+    t.body.shape = static_cast<iapf::ObstacleShape>(o % 3);
+    t.body.radius = 4;
+    t.body.height = 80;
+    t.body.position = {S(250 + 30 * (o % 10)), S(125 + 30 * (o / 10)), S(o % 3 == 0 ? 55 : 0)};
+    if (o % 3 == 0) {
+      t.moving = true;
+      t.end = t.body.position + Vec3<S>(-200, -100, 0);
+      t.speed = 4;
+    }
+    sc.obstacles.push_back(t);
+  }
+  sc.safety_distance = 2;
+  return sc;
+}
+
+template <class S>
+bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend,
+           iapf::SurfacePointRule rule, iapf::Algorithm algorithm,
+           iapf::SimulatorOptions options = {}) {
   sc.controller.distance_backend = backend;
   sc.controller.surface_point = rule;
   sc.controller.algorithm = algorithm;
-  iapf::Simulator<S> sim(sc);  // set-up may allocate
+  iapf::Simulator<S> sim(sc, options);  // set-up may allocate
   const long before = g_news.load();
   Eigen::internal::set_is_malloc_allowed(false);
   long repulsive_steps = 0;
@@ -100,8 +136,9 @@ bool check(const char* name, iapf::DistanceBackend backend, iapf::SurfacePointRu
     return false;
   }
   const long allocations = g_news.load() - before;
-  std::printf("%-40s %s: %ld allocations in 2000 simulator steps\n", name,
-              iapf::to_string(algorithm), allocations);
+  std::printf("%-52s %s, %u thread(s), %s: %ld allocations in 2000 simulator steps\n", name,
+              iapf::to_string(algorithm), sim.threads(),
+              options.broadphase ? "broadphase" : "all pairs", allocations);
   return allocations == 0 && sim.step_count() == 2000;
 }
 
@@ -111,15 +148,30 @@ int main() {
   bool ok = true;
   for (auto a : {iapf::Algorithm::classic_apf, iapf::Algorithm::iapf, iapf::Algorithm::ref27,
                  iapf::Algorithm::iapf_consensus}) {
-    ok &= check<double>("double, closed form, closest point", iapf::DistanceBackend::closed_form,
-                        iapf::SurfacePointRule::closest_point, a);
-    ok &= check<float>("float, closed form, closest point", iapf::DistanceBackend::closed_form,
-                       iapf::SurfacePointRule::closest_point, a);
+    ok &=
+        check<double>("diamond, double, closed form, closest point", diamond<double>(),
+                      iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point, a);
+    ok &=
+        check<float>("diamond, float, closed form, closest point", diamond<float>(),
+                     iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point, a);
   }
-  ok &= check<double>("double, FCL, closest point", iapf::DistanceBackend::fcl,
-                      iapf::SurfacePointRule::closest_point, iapf::Algorithm::iapf_consensus);
-  ok &= check<double>("double, closed form, centre line", iapf::DistanceBackend::closed_form,
-                      iapf::SurfacePointRule::centre_line, iapf::Algorithm::iapf_consensus);
+  ok &= check<double>("diamond, double, FCL, closest point", diamond<double>(),
+                      iapf::DistanceBackend::fcl, iapf::SurfacePointRule::closest_point,
+                      iapf::Algorithm::iapf_consensus);
+  ok &= check<double>("diamond, double, closed form, centre line", diamond<double>(),
+                      iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::centre_line,
+                      iapf::Algorithm::iapf_consensus);
+  ok &= check<double>("diamond, all pairs, 2 threads", diamond<double>(),
+                      iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
+                      iapf::Algorithm::iapf_consensus, {2, false});
+  // 300 UAVs: 5 parallel work items per pass, so the thread pool really dispatches.
+  for (unsigned threads : {1u, 3u})
+    ok &= check<double>("swarm of 300, double, closed form", swarm<double>(),
+                        iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
+                        iapf::Algorithm::iapf_consensus, {threads, true});
+  ok &= check<float>("swarm of 300, float, closed form", swarm<float>(),
+                     iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
+                     iapf::Algorithm::iapf_consensus, {2, true});
   // The counter itself must see allocations, or the check above proves nothing.
   const long before = g_news.load();
   {
