@@ -103,33 +103,43 @@ def gbench(path):
     # 3. Simulator step.
     sim = {}
     for name, bs in runs.items():
-        m = re.match(r"simulator_step/double/1thread/N:(\d+)/M:(\d+)/metrics:(\d)$", name)
+        m = re.match(r"simulator_step/double/N:(\d+)/M:(\d+)/threads:(\d+)/broadphase:(\d)"
+                     r"(/real_time)?$", name)
         if m:
-            sim[tuple(int(g) for g in m.groups())] = bs
+            sim[tuple(int(g) for g in m.groups()[:4])] = bs
     if sim:
-        print("### Simulator::step, double, 1 thread, 1 body per (50 m)^3\n")
-        print("| N | M | metrics | per step, CPU median [worst] | wall median | "
+        print("### Simulator::step, double, 1 body per (50 m)^3, metrics on (wall time)\n")
+        print("| N | M | threads | broadphase | per step, wall median [worst] | "
               "agent-steps/s median [worst] |")
         print("|---|---|---|---|---|---|")
         med = {}
-        for key in sorted(sim, key=lambda t: (-t[2], t[0], t[1])):
+        for key in sorted(sim, key=lambda t: (-t[3], t[0], t[1], t[2])):
             bs = sim[key]
-            md, w, _ = med_max(bs, "cpu_time")
-            wall, _, _ = med_max(bs, "real_time")
-            rates = [b["agent_steps_per_s"] for b in bs]
+            md, w, _ = med_max(bs, "real_time")
+            rates = [b["agent_steps"] / (to_ns(b, "real_time") * 1e-9) for b in bs]
             med[key] = md
-            print(f"| {key[0]} | {key[1]} | {'on' if key[2] else 'off'} | {fmt_ns(md)} [{fmt_ns(w)}] | "
-                  f"{fmt_ns(wall)} | {statistics.median(rates):.3g} [{min(rates):.3g}] |")
+            print(f"| {key[0]} | {key[1]} | {key[2]} | {'on' if key[3] else 'all pairs'} | "
+                  f"{fmt_ns(md)} [{fmt_ns(w)}] | {statistics.median(rates):.3g} [{min(rates):.3g}] |")
         print()
-        print("EXTRAPOLATED, not measured: N = M = 10000, 1 thread, assuming the O(N^2 + N M) "
-              "terms dominate (both scale x25 from N = M = 2000, x100 from N = M = 1000):\n")
-        for metrics in (1, 0):
-            for base, factor in (((2000, 2000, metrics), 25), ((1000, 1000, metrics), 100)):
-                if base in med:
-                    t = med[base] * factor
-                    print(f"- metrics {'on' if metrics else 'off'}, from N = M = {base[0]}: "
-                          f"{fmt_ns(t)} per step, {10000 / (t * 1e-9):.3g} agent-steps/s "
-                          f"(x2 for 2 ideal threads: {2 * 10000 / (t * 1e-9):.3g})")
+        # Growth in M at fixed N (sub-linear is what the broadphase promises).
+        print("Growth with M at fixed N (broadphase, 1 thread): step time ratio to M = 8\n")
+        for n in sorted({k[0] for k in sim}):
+            base = med.get((n, 8, 1, 1))
+            if not base:
+                continue
+            cells = [f"M = {m}: x{med[(n, m, 1, 1)] / base:.2f}" for m in (1000, 10000)
+                     if (n, m, 1, 1) in med]
+            print(f"- N = {n}: " + ", ".join(cells))
+        print()
+        print("Thread speed-up (1 -> 2 threads, broadphase):\n")
+        for n, m_ in sorted({(k[0], k[1]) for k in sim}):
+            if (n, m_, 1, 1) in med and (n, m_, 2, 1) in med:
+                print(f"- N = {n}, M = {m_}: x{med[(n, m_, 1, 1)] / med[(n, m_, 2, 1)]:.2f}")
+        print()
+        print("Broadphase speed-up over all pairs (1 thread):\n")
+        for n, m_ in sorted({(k[0], k[1]) for k in sim}):
+            if (n, m_, 1, 0) in med and (n, m_, 1, 1) in med:
+                print(f"- N = {n}, M = {m_}: x{med[(n, m_, 1, 0)] / med[(n, m_, 1, 1)]:.1f}")
         print()
 
 

@@ -1,7 +1,7 @@
-// A full Simulator<double>::step() for N UAVs and M obstacles, single thread, as the simulator is
-// today: every UAV checks every other UAV (sensing) and every obstacle (controller), and the run
-// statistics / formation metrics scan all pairs and all UAV-obstacle pairs every step. So the cost
-// is O(N^2 + N M) per step; this measures it (broadphase is not implemented).
+// A full Simulator<double>::step() for N UAVs and M obstacles: integration, obstacle motion, every
+// UAV's control (with the broadphase: only the obstacles within d_omax and the UAVs within sensing
+// range; without it, all of them), the proximity queries and the run metrics. Wall time (threads
+// run in parallel), median and worst of the repetitions.
 //
 // Constant density: one body (UAV or obstacle) per (50 m)^3, i.e. the world is a cube of side
 // L = 50 m * cbrt(N + M), UAVs and obstacles seeded uniformly in it. Obstacles cycle sphere (R 5
@@ -10,14 +10,16 @@
 // >= 5 m from every obstacle surface. Each UAV is linked to its ring neighbours i +- 1, i +- 2
 // (a_ij = 2, d_uij = the start distance); the diamond's controller (A4) and dynamics (dt 0.05 s,
 // v_max 10 m/s).
-// Counter agent_steps_per_s = N * steps / CPU second. Argument metrics = 0 switches the formation
-// metrics off (MetricParams::enabled), leaving the minimal run statistics (still O(N^2 + N M)).
+// Arguments: N, M, threads (1, or 2 = both cores here) and broadphase (1: grid + AABB trees, 0:
+// the all-pairs reference, O(N^2 + N M)). Counter agent_steps = N per iteration; bench_report.py
+// divides by the wall time. Formation metrics are on (the CLI's default).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <exception>
 #include <iapf/simulator.hpp>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -29,7 +31,7 @@ using S = double;
 
 constexpr S kCell = 50;  // [m] side of the cube each body gets: density 1 / 125 000 m^3
 
-iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m, bool metrics) {
+iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m) {
   iapf::Scenario<S> sc;
   sc.name = "bench";
   sc.controller = iapf_bench::diamond_params<S>();
@@ -38,7 +40,6 @@ iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m, bool metrics) {
   sc.duration = 1e9;
   sc.safety_distance = 2;
   sc.stop.when_all_arrived = false;
-  sc.metrics.enabled = metrics;
   const S L = kCell * std::cbrt(static_cast<S>(n + m));
   auto g = iapf_bench::rng(7 * n + m);
   std::uniform_real_distribution<S> u(0, L);
@@ -71,15 +72,38 @@ iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m, bool metrics) {
     sc.obstacles.push_back(t);
   }
 
+  // Starts >= 6 m apart; start and target >= 5 m from every obstacle surface (checked against
+  // the obstacles near each point only: the set-up of N = M = 10000 would otherwise take minutes).
+  std::vector<iapf::Obstacle<S>> at0(m);
+  for (std::size_t o = 0; o < m; ++o) at0[o] = sc.obstacles[o].at(0);
+  iapf::BoxTree<S> tree;
+  tree.reserve(m);
+  tree.build(m, [&](std::size_t o) {
+    iapf::Box3<S> b = iapf::bounding_box(at0[o]);
+    if (sc.obstacles[o].moving) b.extend(iapf::bounding_box(sc.obstacles[o].at(1e9)));
+    return b;  // a moving sphere's box also covers its end point
+  });
+  const auto clear = [&](const Vec3<S>& p) {
+    bool ok = true;
+    tree.for_each_within(p, 5, [&](std::size_t o) {
+      ok = ok && iapf::closest_surface_point(at0[o], p).signed_distance > 5 &&
+           iapf::closest_surface_point(sc.obstacles[o].body, p).signed_distance > 5;
+    });
+    return ok;
+  };
   std::vector<Vec3<S>> starts;
+  iapf::PointGrid<S> grid;
+  grid.reserve(n);
   while (starts.size() < n) {
     const Vec3<S> p(u(g), u(g), 10 + u(g));
-    bool ok = true;
-    for (const auto& q : starts) ok = ok && (p - q).norm() >= 6;
-    const Vec3<S> target = p + Vec3<S>(200, 0, 0);
-    for (const auto& t : sc.obstacles)  // start and target clear of every obstacle
-      ok = ok && iapf::closest_surface_point(t.at(0), p).signed_distance > 5 &&
-           iapf::closest_surface_point(t.body, target).signed_distance > 5;
+    if (starts.size() % 256 == 0)  // refresh the grid of accepted starts now and then
+      grid.build(
+          starts.size(), [&](std::size_t i) -> const Vec3<S>& { return starts[i]; }, 50);
+    bool ok = clear(p) && clear(p + Vec3<S>(200, 0, 0));
+    grid.for_each_in_box(iapf::Box3<S>::around(p, 6),
+                         [&](std::size_t, const Vec3<S>& q) { ok = ok && (p - q).norm() >= 6; });
+    for (std::size_t k = starts.size() - starts.size() % 256; ok && k < starts.size(); ++k)
+      ok = (p - starts[k]).norm() >= 6;  // the ones accepted since the last refresh
     if (ok) starts.push_back(p);
   }
   Vec3<S> centroid = Vec3<S>::Zero();
@@ -108,30 +132,46 @@ iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m, bool metrics) {
 void simulator_step(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto m = static_cast<std::size_t>(state.range(1));
-  std::unique_ptr<iapf::Simulator<S>> owner;
-  try {
-    owner = std::make_unique<iapf::Simulator<S>>(make_scenario(n, m, state.range(2) != 0));
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
+  iapf::SimulatorOptions options;
+  options.threads = static_cast<unsigned>(state.range(2));
+  options.broadphase = state.range(3) != 0;
+  // One simulator per benchmark, kept across its repetitions (set-up of N = M = 10000 takes
+  // seconds): each repetition goes on stepping the same run.
+  static std::unique_ptr<iapf::Simulator<S>> sim;
+  static std::string key;
+  const std::string name = std::to_string(n) + "/" + std::to_string(m) + "/" +
+                           std::to_string(options.threads) + "/" + std::to_string(state.range(3));
+  if (key != name) {
+    sim.reset();
+    key.clear();
+    try {
+      sim = std::make_unique<iapf::Simulator<S>>(make_scenario(n, m), options);
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+    key = name;
+    for (int k = 0; k < 3; ++k) sim->step();  // warm caches and the thread pool
   }
-  iapf::Simulator<S>& sim = *owner;
   for (auto _ : state) {
-    sim.step();
-    benchmark::DoNotOptimize(sim.outputs().data());
+    sim->step();
+    benchmark::DoNotOptimize(sim->outputs().data());
   }
-  state.counters["agent_steps_per_s"] =
+  state.counters["agent_steps"] =
       benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+                         benchmark::Counter::kDefaults);
+  state.counters["threads_used"] = sim->threads();
   state.counters["side_m"] = kCell * std::cbrt(static_cast<double>(n + m));
 }
 
+// Broadphase, 1 and 2 threads, over the grid of sizes; the all-pairs reference where it
+// finishes in reasonable time, to show what the broadphase buys.
 BENCHMARK(simulator_step)
-    ->Name("simulator_step/double/1thread")
-    ->ArgNames({"N", "M", "metrics"})
-    ->ArgsProduct({{4, 100, 1000}, {8, 1000}, {1, 0}})
-    ->Args({2000, 2000, 1})  // scaling point for the N = M = 10000 extrapolation
-    ->Args({2000, 2000, 0})
+    ->Name("simulator_step/double")
+    ->ArgNames({"N", "M", "threads", "broadphase"})
+    ->ArgsProduct({{4, 100, 1000, 10000}, {8, 1000, 10000}, {1, 2}, {1}})
+    ->ArgsProduct({{100, 1000}, {8, 1000}, {1}, {0}})
+    ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -64,16 +65,37 @@ class Broadphase {
     std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   }
 
-  /// Appends to `out`, in increasing order, every UAV other than `self` whose position may be
-  /// within `radius` of p.
-  void uavs_near(const Vec3<S>& p, S radius, std::size_t self,
-                 std::vector<std::uint32_t>& out) const {
-    const std::size_t first = out.size();
-    const S r = radius + detail::query_slack(radius, p.cwiseAbs().maxCoeff());
-    grid_.for_each_in_box(Box3<S>::around(p, r), [&](std::size_t j, const Vec3<S>&) {
-      if (j != self) out.push_back(static_cast<std::uint32_t>(j));
+  /// UAV `self`'s sensing pass. Appends to `sensed`, in increasing order, every UAV j != self
+  /// with ||x_j - x_self|| <= range (the all-pairs test, same expression), appends to `close`
+  /// every j > self closer than `safety`, and returns the nearest other UAV (as nearest_uav()).
+  /// One grid pass serves all three whenever some UAV is within range and safety <= range.
+  Nearest<S> sense(Span<const AgentState<S>> states, std::size_t self, S range, S safety,
+                   std::vector<std::uint32_t>& sensed, std::vector<IndexPair>& close) const {
+    const Vec3<S>& p = states[self].position;
+    if (!detail::all_finite(p)) return {};  // at no distance from anyone: senses nothing
+    const std::size_t first_sensed = sensed.size(), first_close = close.size();
+    const bool fused = safety <= range;
+    Nearest<S> best;
+    const S r = range + detail::query_slack(range, p.cwiseAbs().maxCoeff());
+    const S r2 = r * r;
+    grid_.for_each_near(Box3<S>{p, p}, r, [&](std::size_t j, const Vec3<S>& q) {
+      // Beyond r (> range by the slack): neither sensed nor close, and the nearest only matters
+      // when it is within range. The square root (= norm(), bit for bit) only for the rest.
+      const S d2 = (q - p).squaredNorm();
+      if (d2 > r2 || j == self) return;
+      const S d = std::sqrt(d2);
+      if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
+      if (d <= range) sensed.push_back(static_cast<std::uint32_t>(j));
+      if (fused && j > self && d < safety)
+        close.emplace_back(static_cast<std::uint32_t>(self), static_cast<std::uint32_t>(j));
     });
-    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    std::sort(sensed.begin() + static_cast<std::ptrdiff_t>(first_sensed), sensed.end());
+    if (fused && best.index >= 0 && best.distance <= range) {  // the pass held the whole ball
+      std::sort(close.begin() + static_cast<std::ptrdiff_t>(first_close), close.end());
+      return best;
+    }
+    close.resize(first_close);
+    return nearest_uav(states, self, safety, close);
   }
 
   /// The UAV nearest to UAV `self` (distance ||x_self - x_j||, ties to the smaller index) and,
@@ -87,8 +109,9 @@ class Broadphase {
     for (;;) {
       Nearest<S> best;
       const std::size_t first = close.size();
-      const Box3<S> box = Box3<S>::around(p, r + detail::query_slack(r, p.cwiseAbs().maxCoeff()));
-      grid_.for_each_in_box(box, [&](std::size_t j, const Vec3<S>& q) {
+      const S reach = r + detail::query_slack(r, p.cwiseAbs().maxCoeff());
+      const Box3<S> box = Box3<S>::around(p, reach);
+      grid_.for_each_near(Box3<S>{p, p}, reach, [&](std::size_t j, const Vec3<S>& q) {
         if (j == self) return;
         const S d = (p - q).norm();
         if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
@@ -107,15 +130,22 @@ class Broadphase {
   /// The UAV nearest to the surface of obstacle o (closest_surface_point's signed distance, ties
   /// to the smaller index) and, appended to `inside` in increasing order, every UAV at signed
   /// distance <= 0 (as (o, uav)). Exact, by the same growing search around the obstacle's box.
+  /// `hint` > 0: a first search radius likely to hold the answer, e.g. the previous step's
+  /// distance plus how far the bodies can have moved since (one round instead of several).
   Nearest<S> nearest_uav(const Obstacle<S>& obstacle, std::uint32_t o,
-                         std::vector<IndexPair>& inside) const {
+                         std::vector<IndexPair>& inside, S hint = S(0)) const {
     const Box3<S> body = bounding_box(obstacle);
-    S r = initial_radius(S(0));
+    S r = hint > S(0) && hint < std::numeric_limits<S>::max() ? hint : initial_radius(S(0));
     for (;;) {
       Nearest<S> best;
       const std::size_t first = inside.size();
-      const Box3<S> box = body.inflated(r + detail::query_slack(r, body.magnitude()));
-      grid_.for_each_in_box(box, [&](std::size_t j, const Vec3<S>& q) {
+      const S reach = r + detail::query_slack(r, body.magnitude());
+      const Box3<S> box = body.inflated(reach);
+      const S reach2 = reach * reach;
+      grid_.for_each_near(body, reach, [&](std::size_t j, const Vec3<S>& q) {
+        // The box distance bounds the surface distance from below: farther than reach cannot
+        // matter in this round (a later, larger round sees it again).
+        if (body.squared_distance(q) > reach2) return;
         const S d = closest_surface_point(obstacle, q).signed_distance;
         if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
         if (d <= S(0)) inside.emplace_back(o, static_cast<std::uint32_t>(j));
@@ -134,7 +164,7 @@ class Broadphase {
  private:
   S initial_radius(S at_least) const noexcept {
     const S r = S(0.5) * grid_.cell();
-    return r > at_least ? r : at_least;
+    return r > at_least ? r : (at_least > S(0) ? at_least : S(1));
   }
   /// Done when every body at the best distance or closer was inside the box (best <= r), or the
   /// box held every stored UAV.

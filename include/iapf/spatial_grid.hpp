@@ -6,13 +6,15 @@
 // memory however sparse the swarm. Every stored entry keeps its cell key, so a query visits a cell
 // only through the entries that really belong to it: no duplicates even when two cells share a
 // bucket. A query box that spans more cells than there are buckets is answered by a scan of all
-// entries instead. Non-finite points are not stored (they are at no finite distance from
+// entries instead (also when the points are so few that a scan is cheaper). Non-finite points are
+// not stored (they are at no finite distance from
 // anything).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "iapf/box.hpp"
@@ -64,6 +66,8 @@ class PointGrid {
     if (!(cell_ > S(0))) cell_ = S(1);
     inv_cell_ = S(1) / cell_;
     origin_ = bounds_.empty() ? Vec3<S>::Zero() : bounds_.lo;
+    tolerance_ = S(64) * std::numeric_limits<S>::epsilon() *
+                 ((bounds_.empty() ? S(0) : bounds_.magnitude()) + S(2) * cell_);
 
     std::fill(count_.begin(), count_.end(), 0u);
     scratch_key_.resize(n);
@@ -101,7 +105,17 @@ class PointGrid {
   /// few just outside it: callers test the exact distance).
   template <class Visit>
   void for_each_in_box(const Box3<S>& box, Visit&& visit) const {
-    if (stored_ == 0 || box.empty()) return;
+    for_each_near(box, S(0), visit);
+  }
+
+  /// Calls visit(index, position) once for every stored point within distance r of `target`
+  /// (a box; a point is a box with lo = hi), and possibly for some farther ones: whole cells are
+  /// visited, and only the cells entirely farther than r are skipped. Callers test the exact
+  /// distance.
+  template <class Visit>
+  void for_each_near(const Box3<S>& target, S r, Visit&& visit) const {
+    if (stored_ == 0 || target.empty() || !(r >= S(0))) return;
+    const Box3<S> box = target.inflated(r);
     if (!(box.lo.array() <= bounds_.hi.array()).all() ||
         !(bounds_.lo.array() <= box.hi.array()).all())
       return;  // disjoint from every stored point
@@ -112,19 +126,41 @@ class PointGrid {
       hi[a] = cell_of(box.hi[a], a);
       cells *= static_cast<double>(hi[a] - lo[a] + 1);
     }
-    if (cells > static_cast<double>(count_.size())) {  // cheaper to look at everything
+    // A cell lookup (hash, bucket scan, likely cache miss) costs about four point tests: with
+    // fewer points than that, looking at every point is cheaper.
+    if (S(4) * static_cast<S>(cells) > static_cast<S>(stored_)) {
       for (std::size_t s = 0; s < stored_; ++s)
-        if (inside(points_[s], box)) visit(static_cast<std::size_t>(index_[s]), points_[s]);
+        if (target.squared_distance(points_[s]) <= r * r)
+          visit(static_cast<std::size_t>(index_[s]), points_[s]);
       return;
     }
-    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+    // Gap between the target and cell c along axis a, in metres (0 when they overlap). The cell
+    // spans [origin + c cell, origin + (c + 1) cell) up to the rounding of cell_of(), which the
+    // tolerance covers: a cell is skipped only when no point assigned to it can be within r.
+    const auto gap = [&](std::int64_t c, int a) {
+      const S c_lo = origin_[a] + static_cast<S>(c) * cell_ - tolerance_;
+      const S c_hi = c_lo + cell_ + S(2) * tolerance_;
+      return c_hi < target.lo[a] ? target.lo[a] - c_hi
+                                 : (c_lo > target.hi[a] ? c_lo - target.hi[a] : S(0));
+    };
+    const S r2 = r * r;
+    for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
+      const S gx = gap(x, 0);
+      const S gx2 = gx * gx;
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+        const S gy = gap(y, 1);
+        const S gxy2 = gx2 + gy * gy;
+        if (gxy2 > r2) continue;
         for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+          const S gz = gap(z, 2);
+          if (gxy2 + gz * gz > r2) continue;
           const std::uint64_t k = key(x, y, z);
           const std::uint32_t b = bucket(k);
           for (std::uint32_t s = start_[b]; s < start_[b + 1]; ++s)
             if (key_[s] == k) visit(static_cast<std::size_t>(index_[s]), points_[s]);
         }
+      }
+    }
   }
 
   /// Bounding box of the stored points (empty when none).
@@ -168,7 +204,7 @@ class PointGrid {
   unsigned bits_ = 0;
   Box3<S> bounds_;
   Vec3<S> origin_ = Vec3<S>::Zero();
-  S cell_ = S(1), inv_cell_ = S(1);
+  S cell_ = S(1), inv_cell_ = S(1), tolerance_ = S(0);
 };
 
 }  // namespace iapf
