@@ -11,6 +11,7 @@
 // order as with all-pairs scanning on one thread (SimulatorOptions; tested).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -98,11 +99,13 @@ class Simulator {
     proximity_.reserve(n, m);
     proximity_.uav_nearest.resize(n);
     proximity_.obstacle_nearest.resize(m);
+    lyapunov_ids_.reserve(m);
 
     reach_ = sc_.controller.algorithm == Algorithm::classic_apf
                  ? sc_.controller.classic.influence_distance
                  : sc_.controller.repulsive.d_max;
     range_ = sc_.effective_sensing_range();
+    max_step_ = sc_.dynamics.max_speed * sc_.dt;
     for (std::size_t o = 0; o < m; ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
     if (options_.broadphase)
       broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_);
@@ -154,6 +157,68 @@ class Simulator {
   const Proximity<S>& proximity() const noexcept { return proximity_; }
   const Controller<S>& controller(std::size_t k) const noexcept { return controllers_[k]; }
 
+  /// V(t) of Eq. 38 now: equal, bit for bit, to metrics().lyapunov(states(), obstacles()), but
+  /// without its all-pairs work. UAV i's repulsive term only sums the obstacles the broadphase
+  /// finds within d_omax of it (every other obstacle contributes exactly 0), the consensus and
+  /// inter-UAV terms only its graph links (the controllers' links, ascending j); the order of
+  /// every sum is lyapunov_terms()' (i ascending, then obstacles, then j ascending), so
+  /// O(n log m + n k + edges). Without the broadphase (SimulatorOptions::broadphase false) it
+  /// is metrics().lyapunov(). Uses a scratch buffer sized at set-up: not to be called
+  /// concurrently on one Simulator; allocates nothing.
+  LyapunovTerms<S> lyapunov() const noexcept {
+    const Span<const AgentState<S>> states(states_.data(), states_.size());
+    const Span<const Obstacle<S>> obstacles(obstacles_.data(), obstacles_.size());
+    if (!options_.broadphase) return metrics_.lyapunov(states, obstacles);
+    LyapunovTerms<S> v;
+    const ControllerParams<S>& p = sc_.controller;
+    const S l = p.scales.length_unit;
+    RepulsiveParams<S> rep = p.repulsive;
+    rep.d_min /= l;
+    rep.d_max /= l;
+    InterUavParams<S> iu = p.inter_uav;
+    iu.d_min /= l;
+    iu.d_max /= l;
+    const S g3 = p.gains.gamma3;
+    const S reach = p.repulsive.d_max;  // [m]: A4's d_omax whatever the algorithm
+    const bool cull = std::isfinite(reach);
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      const Vec3<S> vh = states_[i].velocity - sc_.uavs[i].expected_velocity;
+      v.kinetic += S(0.5) * vh.squaredNorm();
+      const Vec3<S> xs = states_[i].position / l;
+      const Vec3<S> ts = targets_[i] / l;
+      const auto repulse = [&](const Obstacle<S>& o) {
+        const SurfacePoint<S> sp = closest_surface_point(o, states_[i].position);
+        const S d = sp.signed_distance / l;
+        if (d > rep.d_max) return;
+        const S theta = planning_angle(xs, ts, Vec3<S>(o.geometric_centre() / l));
+        const S beta = repulsive_gain(theta, o.speed() / p.scales.velocity_unit, d, rep,
+                                      p.scales.exponent_cap);
+        v.repulsive += g3 * repulsive_potential(d, (xs - ts).norm(), beta, rep);
+      };
+      if (cull && detail::all_finite(states_[i].position)) {
+        lyapunov_ids_.clear();
+        broadphase_.obstacles_near(states_[i].position, reach, lyapunov_ids_);
+        for (std::uint32_t o : lyapunov_ids_) repulse(obstacles_[o]);
+      } else {  // a non-finite position (NaN terms) or an unbounded reach: every obstacle
+        for (const Obstacle<S>& o : obstacles_) repulse(o);
+      }
+      for (const Link<S>& link : controllers_[i].setup().links) {
+        const std::size_t j = static_cast<std::size_t>(link.neighbour - 1);
+        if (j == i || !(link.weight > S(0))) continue;
+        const Vec3<S> xh_ij = (states_[i].position - sc_.uavs[i].formation_offset) -
+                              (states_[j].position - sc_.uavs[j].formation_offset);
+        v.consensus += S(0.25) * p.gains.gamma1 * link.weight * xh_ij.squaredNorm();
+        const S d = (states_[i].position - states_[j].position).norm() / l;
+        const S dij = link.expected_distance / l;
+        const S rho = inter_uav_rho(d, dij);
+        const S gain = d > dij ? inter_uav_attraction_gain(rho, p.scales.exponent_cap)
+                               : inter_uav_repulsion_gain(rho, p.scales.exponent_cap);
+        v.inter_uav += S(0.5) * g3 * inter_uav_potential(d, link.weight, dij, gain, iu);
+      }
+    }
+    return v;
+  }
+
   /// True when the run should end: duration reached, or every UAV arrived (if so configured).
   bool finished() const noexcept {
     if (time_ + S(0.5) * sc_.dt >= sc_.duration) return true;
@@ -181,32 +246,34 @@ class Simulator {
   /// The controls of every UAV and, in the same pass, the per-body proximity queries.
   void compute_controls() noexcept {
     if (options_.broadphase)
-      broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
+      broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()),
+                              S(0.5) * range_);  // a query of radius range_ spans <= 5^3 cells
     pool_->run(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned worker) {
       if (c < uav_chunks_) {
         Scratch& w = scratch_[worker];
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
         close_chunks_[c].clear();
-        for (std::size_t i = c * kUavChunk; i < end; ++i) {
-          outputs_[i] = control(i, w);
-          if (options_.broadphase)
-            proximity_.uav_nearest[i] =
-                broadphase_.nearest_uav(Span<const AgentState<S>>(states_.data(), states_.size()),
-                                        i, sc_.safety_distance, close_chunks_[c]);
-        }
+        for (std::size_t i = c * kUavChunk; i < end; ++i) outputs_[i] = control(i, w, c);
       } else if (options_.broadphase) {
         const std::size_t b = c - uav_chunks_;
         const std::size_t end = chunk_end(b, kObstacleChunk, obstacles_.size());
         inside_chunks_[b].clear();
-        for (std::size_t o = b * kObstacleChunk; o < end; ++o)
-          proximity_.obstacle_nearest[o] = broadphase_.nearest_uav(
-              obstacles_[o], static_cast<std::uint32_t>(o), inside_chunks_[b]);
+        for (std::size_t o = b * kObstacleChunk; o < end; ++o) {
+          // Since the last step every UAV moved at most max_speed dt and the obstacle at most
+          // its speed dt: the last nearest distance plus that is a radius that holds the answer.
+          Nearest<S>& nearest = proximity_.obstacle_nearest[o];
+          const S hint = nearest.index >= 0 ? nearest.distance + S(1.01) * max_step_ +
+                                                  obstacles_[o].speed() * sc_.dt
+                                            : S(0);
+          nearest = broadphase_.nearest_uav(obstacles_[o], static_cast<std::uint32_t>(o),
+                                            inside_chunks_[b], hint);
+        }
       }
     });
   }
 
   /// UAV i's control input, assembled as on board, and its Controller's step.
-  ControlOutput<S> control(std::size_t i, Scratch& w) const noexcept {
+  ControlOutput<S> control(std::size_t i, Scratch& w, std::size_t chunk) noexcept {
     const Controller<S>& ctl = controllers_[i];
     const Vec3<S>& xi = states_[i].position;
     w.inbox.clear();
@@ -227,9 +294,13 @@ class Simulator {
     };
     ControlInput<S> in;
     if (options_.broadphase) {
+      // One grid pass: the sensed set, and this UAV's part of the run metrics' proximity.
       w.ids.clear();
-      broadphase_.uavs_near(xi, range_, i, w.ids);
-      for (std::uint32_t j : w.ids) sense(j);
+      proximity_.uav_nearest[i] =
+          broadphase_.sense(Span<const AgentState<S>>(states_.data(), states_.size()), i, range_,
+                            sc_.safety_distance, w.ids, close_chunks_[chunk]);
+      for (std::uint32_t j : w.ids)
+        w.sensed.push_back({static_cast<int>(j) + 1, states_[j].position});
       w.ids.clear();
       broadphase_.obstacles_near(xi, reach_, w.ids);
       w.near_obstacles.clear();
@@ -273,13 +344,14 @@ class Simulator {
   std::vector<ControlOutput<S>> outputs_;
   std::vector<Obstacle<S>> obstacles_;
   std::vector<char> moving_;
-  S reach_ = S(0), range_ = S(0);
+  S reach_ = S(0), range_ = S(0), max_step_ = S(0);
   std::unique_ptr<ThreadPool> pool_;
   std::vector<Scratch> scratch_;
   std::size_t uav_chunks_ = 0, obstacle_chunks_ = 0;
   std::vector<std::vector<IndexPair>> close_chunks_, inside_chunks_;
   Broadphase<S> broadphase_;
   Proximity<S> proximity_;
+  mutable std::vector<std::uint32_t> lyapunov_ids_;  ///< lyapunov()'s candidate obstacles
   RunStatistics<S> stats_;
   FormationMetrics<S> metrics_;
   std::size_t steps_ = 0;
