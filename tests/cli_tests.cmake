@@ -17,6 +17,10 @@
 #   cli.invalid.<fixture>                        tests/cli/invalid/*.yaml: exit 2, the expected
 #                                                FILE:LINE: message, no output written
 #   cli.unwritable_out, cli.sigint               failures leave no output behind
+#   cli.threads.*                                --threads 1 and --threads 3 write the same bytes
+#   cli.pairs.*                                  --pairs linked / none / all select pairs.csv rows
+#   cli.swarm_300                                a generated 300-UAV scenario end to end in seconds;
+#                                                pairs.csv (--pairs auto) holds only graph edges
 
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND)
@@ -133,6 +137,27 @@ foreach(_fixture IN LISTS _cli_invalid)
   iapf_cli_test(cli.invalid.${_name} invalid $<TARGET_FILE:iapf_sim> "${_cli_out}/invalid"
                 "${_fixture}")
 endforeach()
+
+# --threads changes no output byte (the wall time on stdout aside): the diamond with its moving
+# sphere, and the 2-UAV scenario with every step recorded.
+iapf_cli_test(cli.threads.diamond_crossing threads $<TARGET_FILE:iapf_sim>
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond_crossing.yaml" "${_cli_out}/threads_diamond"
+              -- --duration 40)
+iapf_cli_test(cli.threads.every_step threads $<TARGET_FILE:iapf_sim> "${_cli_two}"
+              "${_cli_out}/threads_two" -- --record-interval 0 --pairs all)
+# --pairs: linked (the diamond's 4 edges of Eq. 42), none (header only), all (every pair).
+iapf_cli_test(cli.pairs.linked run $<TARGET_FILE:iapf_sim>
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/pairs_linked"
+              --uavs 4 --interval 0.5 --static 8 --moving 1 --expect-pairs "1-2,1-3,2-4,3-4"
+              -- --pairs linked --duration 30)
+iapf_cli_test(cli.pairs.none run $<TARGET_FILE:iapf_sim>
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/pairs_none"
+              --uavs 4 --interval 0.5 --static 8 --moving 1 --expect-pairs none
+              --stdout "pairs.csv (0 rows)" -- --pairs none --duration 30)
+iapf_cli_test(cli.pairs.all run $<TARGET_FILE:iapf_sim>
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/pairs_all"
+              --uavs 4 --interval 0.5 --static 8 --moving 1 -- --pairs all --duration 30)
+iapf_cli_test(cli.swarm_300 swarm $<TARGET_FILE:iapf_sim> "${_cli_out}/swarm" 300)
 
 iapf_cli_test(cli.unwritable_out unwritable $<TARGET_FILE:iapf_sim> "${_cli_two}"
               "${_cli_out}/unwritable")

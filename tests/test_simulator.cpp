@@ -324,3 +324,81 @@ TEST_CASE("an obstacle's bounding box holds its whole surface", "[broadphase]") 
       CHECK(std::sqrt(box.squared_distance(p)) <= sp.signed_distance + 1e-9);
   }
 }
+
+namespace {
+
+/// Requires sim.lyapunov() and the proximity overload of FormationMetrics::instant() to give the
+/// same bits as the all-pairs FormationMetrics::lyapunov() and instant() at every step.
+void require_sparse_metrics_equal(Simulator<double>& sim, int steps) {
+  int repulsive_finite = 0, linked = 0;
+  for (int k = 0; k <= steps; ++k) {
+    if (k > 0) sim.step();
+    const Span<const AgentState<double>> st(sim.states().data(), sim.states().size());
+    const Span<const Obstacle<double>> ob(sim.obstacles().data(), sim.obstacles().size());
+    const FormationMetrics<double>& fm = sim.metrics();
+    INFO("step " << k);
+    const LyapunovTerms<double> dense = fm.lyapunov(st, ob);
+    const LyapunovTerms<double> sparse = sim.lyapunov();
+    REQUIRE(same_bits(dense.kinetic, sparse.kinetic));
+    REQUIRE(same_bits(dense.consensus, sparse.consensus));
+    REQUIRE(same_bits(dense.repulsive, sparse.repulsive));
+    REQUIRE(same_bits(dense.inter_uav, sparse.inter_uav));
+    if (dense.repulsive > 0 && std::isfinite(dense.repulsive)) ++repulsive_finite;
+    if (dense.consensus > 0 && dense.inter_uav != 0) ++linked;
+    const InstantMetrics<double> all = fm.instant(st, ob);
+    const InstantMetrics<double> px = fm.instant(st, sim.proximity());
+    REQUIRE(same_bits(all.max_formation_error, px.max_formation_error));
+    REQUIRE(same_bits(all.max_velocity_error, px.max_velocity_error));
+    REQUIRE(same_bits(all.separation.distance, px.separation.distance));
+    REQUIRE(all.separation.uav_a == px.separation.uav_a);
+    REQUIRE(all.separation.uav_b == px.separation.uav_b);
+    REQUIRE(same_bits(all.clearance.distance, px.clearance.distance));
+    REQUIRE(all.clearance.uav == px.clearance.uav);
+    REQUIRE(all.clearance.obstacle == px.clearance.obstacle);
+  }
+  // The comparison covered obstacles within d_omax and active graph terms.
+  CHECK(repulsive_finite > 0);
+  CHECK(linked > 0);
+}
+
+}  // namespace
+
+TEST_CASE("Simulator::lyapunov and instant(proximity) equal the all-pairs metrics bit for bit",
+          "[simulator][metrics]") {
+  SECTION("A4, crowded, broadphase") {
+    Simulator<double> sim(crowded(90, 60, 260, Algorithm::iapf_consensus, 21),
+                          SimulatorOptions{2, true});
+    require_sparse_metrics_equal(sim, 120);
+  }
+  SECTION("classic APF with a shorter influence distance: V(t) still uses A4's d_omax") {
+    Scenario<double> sc = crowded(60, 40, 220, Algorithm::classic_apf, 22);
+    sc.controller.classic.influence_distance = 5;
+    Simulator<double> sim(std::move(sc));
+    require_sparse_metrics_equal(sim, 80);
+  }
+  SECTION("a directed graph with unequal weights") {
+    Scenario<double> sc = crowded(50, 30, 200, Algorithm::iapf_consensus, 23);
+    sc.undirected = false;
+    for (Eigen::Index i = 0; i < sc.adjacency.rows(); ++i)
+      for (Eigen::Index j = 0; j < sc.adjacency.cols(); ++j)
+        if (sc.adjacency(i, j) > 0 && i < j) sc.adjacency(i, j) = 0.5 + 0.01 * double(i);
+    Simulator<double> sim(std::move(sc));
+    require_sparse_metrics_equal(sim, 60);
+  }
+  SECTION("without the broadphase: the all-pairs evaluation itself") {
+    Simulator<double> sim(crowded(40, 30, 200, Algorithm::iapf_consensus, 24),
+                          SimulatorOptions{1, false});
+    require_sparse_metrics_equal(sim, 40);
+  }
+}
+
+TEST_CASE("FormationMetrics::edges lists the graph edges a < b in order", "[metrics]") {
+  const Scenario<double> sc = crowded(12, 0, 200, Algorithm::iapf_consensus, 25);
+  const FormationMetrics<double> fm(sc);
+  std::vector<IndexPair> want;
+  for (std::size_t a = 0; a < sc.size(); ++a)
+    for (std::size_t b = a + 1; b < sc.size(); ++b)
+      if (fm.linked(a, b)) want.emplace_back(std::uint32_t(a), std::uint32_t(b));
+  CHECK(want.size() == 24);  // ring i +- 1, i +- 2 over 12 UAVs
+  CHECK(fm.edges() == want);
+}

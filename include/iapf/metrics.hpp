@@ -336,6 +336,20 @@ class FormationMetrics {
     return m;
   }
 
+  /// The same from this instant's proximity (all_pairs_proximity() or the Simulator's
+  /// broadphase, Simulator::proximity()): separation and clearance are taken from `px`, Eq. 30's
+  /// errors run over the graph edges; O(edges) instead of O(n^2 + n m). Equal to the overload
+  /// above for the states `px` was computed from.
+  InstantMetrics<S> instant(Span<const AgentState<S>> states,
+                            const Proximity<S>& px) const noexcept {
+    InstantMetrics<S> m;
+    const std::size_t n = states.size() < n_ ? states.size() : n_;
+    m.separation = px.separation;
+    m.clearance = px.clearance;
+    edge_errors(Span<const AgentState<S>>(states.data(), n), m);
+    return m;
+  }
+
   /// UAV pair (a, b) (0-based, a < b) now: distances, heights, Eq. 30's errors (Fig. 5).
   PairMetrics<S> pair(std::size_t a, std::size_t b,
                       Span<const AgentState<S>> states) const noexcept {
@@ -351,6 +365,10 @@ class FormationMetrics {
                           Span<const Vec3<S>>(expected_velocity_.data(), expected_velocity_.size()),
                           adjacency_, expected_distance_, obstacles, controller_);
   }
+
+  /// The graph edges (a, b), 0-based, a < b, with a_ab > 0 or a_ba > 0, sorted
+  /// lexicographically: the pairs over which Eq. 30's errors are taken.
+  const std::vector<IndexPair>& edges() const noexcept { return edges_; }
 
   /// a_ab > 0 or a_ba > 0 (0-based ids).
   bool linked(std::size_t a, std::size_t b) const noexcept {

@@ -57,6 +57,12 @@ Options:
   --set KEY.PATH=VALUE   override one key of the scenario, e.g.
                          --set controller.scales.length_unit=10 or --set uavs[0].position=[0,0,10]
                          (repeatable; applied before the options above)
+  --threads N            threads stepping the UAVs, N >= 0; 0 = all hardware threads
+                         (default 0). Never changes any output: results are bit-identical
+                         whatever N
+  --pairs MODE           rows of pairs.csv at every recorded time: all (every UAV pair),
+                         linked (only graph edges, a_ab > 0 or a_ba > 0), none (header only)
+                         or auto (default: all with at most 16 UAVs, else linked)
   --check                exit with status 3 unless every UAV arrived, the minimum separation is
                          at least safety.uav_separation, no UAV touched an obstacle and every
                          value stayed finite
@@ -96,7 +102,11 @@ struct Options {
   bool quiet = false;
   bool progress = false;
   bool check = false;
+  unsigned threads = 0;  ///< --threads: SimulatorOptions::threads (0: all hardware threads)
+  PairsMode pairs = PairsMode::automatic;
 };
+
+constexpr unsigned long kMaxThreads = 1024;  ///< --threads above this is a usage error
 
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "iapf_sim: error: %s\nTry 'iapf_sim --help'.\n", message.c_str());
@@ -112,10 +122,22 @@ bool is_number(const std::string& s) {
   return b != e && r.ec == std::errc() && r.ptr == e && std::isfinite(v);
 }
 
+/// --threads: a plain decimal integer in [0, kMaxThreads].
+bool parse_threads(const std::string& s, unsigned& threads) {
+  unsigned long v = 0;
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  const auto r = std::from_chars(b, e, v);
+  if (b == e || r.ec != std::errc() || r.ptr != e || v > kMaxThreads) return false;
+  threads = static_cast<unsigned>(v);
+  return true;
+}
+
 /// Parses argv. Returns -1 to go on, else the exit status (help, version, usage error).
 int parse_args(int argc, char** argv, Options& opt) {
-  const std::vector<std::string> value_flags = {"--out", "--algorithm",       "--duration",
-                                                "--dt",  "--record-interval", "--set"};
+  const std::vector<std::string> value_flags = {
+      "--out", "--algorithm", "--duration", "--dt", "--record-interval",
+      "--set", "--threads",   "--pairs"};
   const std::vector<std::string> bool_flags = {"--quiet", "--progress", "--check", "--help",
                                                "--version"};
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -180,6 +202,18 @@ int parse_args(int argc, char** argv, Options& opt) {
       std::string err;
       if (!parse_override(v, o, err)) return usage_error("--set: " + err);
       opt.overrides.push_back(o);
+    } else if (name == "--threads") {
+      if (!parse_threads(v, opt.threads))
+        return usage_error("--threads: expected an integer from 0 to " +
+                           std::to_string(kMaxThreads) + " (0: all hardware threads), got '" + v +
+                           "'");
+    } else if (name == "--pairs") {
+      if (!parse_pairs_mode(v, opt.pairs)) {
+        const std::vector<std::string> modes = {"all", "linked", "none", "auto"};
+        const std::string near = closest_match(v, modes);
+        return usage_error("--pairs: expected " + join_alternatives(modes) + ", got '" + v + "'" +
+                           (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      }
     } else if (name == "--algorithm") {
       Algorithm a{};
       if (!parse_algorithm(v, a)) {
@@ -257,7 +291,9 @@ int run(int argc, char** argv) {
   // 2. Scenario -> Simulator (validates again; cannot fail after load_scenario, but say so).
   std::optional<Simulator<double>> sim;
   try {
-    sim.emplace(std::move(loaded.scenario));
+    SimulatorOptions options;
+    options.threads = opt.threads;
+    sim.emplace(std::move(loaded.scenario), options);
   } catch (const ScenarioError& e) {
     for (const ConfigIssue& i : e.issues())
       std::fprintf(stderr, "%s: error: %s: %s\n", opt.scenario.c_str(), i.path.c_str(),
@@ -278,7 +314,7 @@ int run(int argc, char** argv) {
     }
   }
   Recorder recorder;
-  if (!recorder.open(dir)) {
+  if (!recorder.open(dir, opt.pairs)) {
     std::fprintf(stderr, "iapf_sim: error: %s\n", recorder.error().c_str());
     report_removed(recorder.discard());
     return kExitRuntime;

@@ -17,7 +17,27 @@ const char* shape_name(ObstacleShape s) noexcept {
   return "?";
 }
 
-bool Recorder::open(const std::string& dir) {
+bool parse_pairs_mode(const std::string& text, PairsMode& mode) noexcept {
+  if (text == "all")
+    mode = PairsMode::all;
+  else if (text == "linked")
+    mode = PairsMode::linked;
+  else if (text == "none")
+    mode = PairsMode::none;
+  else if (text == "auto")
+    mode = PairsMode::automatic;
+  else
+    return false;
+  return true;
+}
+
+PairsMode resolve(PairsMode mode, std::size_t n) noexcept {
+  if (mode != PairsMode::automatic) return mode;
+  return n <= kAutoAllPairs ? PairsMode::all : PairsMode::linked;
+}
+
+bool Recorder::open(const std::string& dir, PairsMode pairs) {
+  pairs_mode_ = pairs;
   const std::filesystem::path d(dir);
   const std::string traj = (d / "trajectories.csv").string();
   const std::string obst = (d / "obstacles.csv").string();
@@ -87,9 +107,10 @@ void Recorder::record(const Simulator<double>& sim) {
   // Metrics: computed by the library (FormationMetrics), written here.
   const FormationMetrics<double>& fm = sim.metrics();
   const Span<const AgentState<double>> st(states.data(), states.size());
-  const Span<const Obstacle<double>> ob(now.data(), now.size());
-  const InstantMetrics<double> im = fm.instant(st, ob);
-  const LyapunovTerms<double> v = fm.lyapunov(st, ob);
+  // Without all-pairs scans: the simulator's proximity and broadphase (equal, bit for bit, to
+  // fm.instant(st, obstacles) and fm.lyapunov(st, obstacles); tests/test_simulator.cpp).
+  const InstantMetrics<double> im = fm.instant(st, sim.proximity());
+  const LyapunovTerms<double> v = sim.lyapunov();
   {
     CsvFile& f = metrics_;
     f.field(t);
@@ -104,22 +125,34 @@ void Recorder::record(const Simulator<double>& sim) {
     f.field(v.inter_uav);
     f.end_row();
   }
-  for (std::size_t a = 0; a < states.size(); ++a)
-    for (std::size_t b = a + 1; b < states.size(); ++b) {
-      const PairMetrics<double> p = fm.pair(a, b, st);
-      CsvFile& f = pairs_;
-      f.field(t);
-      f.field(static_cast<long long>(p.uav_a));
-      f.field(static_cast<long long>(p.uav_b));
-      f.field(static_cast<long long>(p.linked ? 1 : 0));
-      f.field(p.distance);
-      f.field(p.expected_distance);
-      f.field(p.height_difference);
-      f.field(p.expected_height_difference);
-      f.field(p.formation_error);
-      f.field(p.velocity_error);
-      f.end_row();
-    }
+  const auto pair_row = [&](std::size_t a, std::size_t b) {
+    const PairMetrics<double> p = fm.pair(a, b, st);
+    CsvFile& f = pairs_;
+    f.field(t);
+    f.field(static_cast<long long>(p.uav_a));
+    f.field(static_cast<long long>(p.uav_b));
+    f.field(static_cast<long long>(p.linked ? 1 : 0));
+    f.field(p.distance);
+    f.field(p.expected_distance);
+    f.field(p.height_difference);
+    f.field(p.expected_height_difference);
+    f.field(p.formation_error);
+    f.field(p.velocity_error);
+    f.end_row();
+  };
+  switch (resolve(pairs_mode_, states.size())) {
+    case PairsMode::all:
+      for (std::size_t a = 0; a < states.size(); ++a)
+        for (std::size_t b = a + 1; b < states.size(); ++b) pair_row(a, b);
+      break;
+    case PairsMode::linked:  // the same rows as `all` with linked = 1, in the same order
+      for (const IndexPair& e : fm.edges())
+        if (e.second < states.size()) pair_row(e.first, e.second);
+      break;
+    case PairsMode::none:
+    case PairsMode::automatic:  // resolved above
+      break;
+  }
   ++records_;
 }
 

@@ -16,12 +16,31 @@ namespace iapf::cli {
 
 const char* shape_name(ObstacleShape s) noexcept;
 
+/// Which UAV pairs pairs.csv gets a row for at every recorded time (--pairs).
+enum class PairsMode {
+  all,        ///< every pair a < b: n(n-1)/2 rows
+  linked,     ///< only the graph edges (a_ab > 0 or a_ba > 0), FormationMetrics::edges()
+  none,       ///< no rows (the file keeps its header)
+  automatic,  ///< all with at most kAutoAllPairs UAVs, else linked
+};
+
+/// The largest swarm for which PairsMode::automatic writes every pair.
+constexpr std::size_t kAutoAllPairs = 16;
+
+/// Parses "all", "linked", "none" or "auto". false: not one of them.
+bool parse_pairs_mode(const std::string& text, PairsMode& mode) noexcept;
+/// PairsMode::automatic resolved for n UAVs (the others unchanged).
+PairsMode resolve(PairsMode mode, std::size_t n) noexcept;
+
 class Recorder {
  public:
   /// Creates every temporary in `dir` (which must exist) and writes the headers. false: error().
-  bool open(const std::string& dir);
+  /// `pairs` selects the rows of pairs.csv (resolved against the run's UAV count in record()).
+  bool open(const std::string& dir, PairsMode pairs = PairsMode::all);
   /// Appends the simulator's current state: one row per UAV; one per moving obstacle (static
-  /// obstacles only on the first call); one metrics row; one row per UAV pair.
+  /// obstacles only on the first call); one metrics row; one row per UAV pair of the PairsMode.
+  /// Costs O(n + moving obstacles + edges + pair rows), with the simulator's proximity and
+  /// broadphase Lyapunov evaluation: no all-pairs work.
   void record(const Simulator<double>& sim);
   /// Writes the whole of summary.json (to its temporary, renamed by commit()).
   void write_summary(std::string_view json);
@@ -49,6 +68,7 @@ class Recorder {
 
   CsvFile trajectories_, obstacles_, metrics_, pairs_, summary_;
   std::string error_;
+  PairsMode pairs_mode_ = PairsMode::all;
   std::size_t records_ = 0;
 };
 

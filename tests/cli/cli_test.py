@@ -11,6 +11,11 @@
   cli_test.py invalid   EXE OUT_ROOT FIXTURE.yaml...
   cli_test.py unwritable EXE SCENARIO TMP_DIR
   cli_test.py sigint    EXE SCENARIO OUT
+  cli_test.py threads   EXE SCENARIO OUT [-- iapf_sim args...]
+                        (--threads 1 and --threads 3 write byte-identical files)
+  cli_test.py swarm     EXE OUT N
+                        (a generated N-UAV scenario runs end to end; pairs.csv in the default
+                        --pairs auto holds exactly the graph edges when N > 16)
 
 Each subcommand exits 0 when every check passed, 1 otherwise, listing every failed check.
 
@@ -87,8 +92,8 @@ def cmd_help(exe):
         check(out.startswith("Usage: iapf_sim SCENARIO.yaml [options]"),
               "%s: stdout does not start with the usage line%s" % (flag, show(rc, out, err)))
         for opt in ("--out DIR", "--algorithm", "--duration", "--dt", "--record-interval",
-                    "--set KEY.PATH=VALUE", "--check", "--quiet", "--progress", "--version",
-                    "Exit status"):
+                    "--set KEY.PATH=VALUE", "--threads N", "--pairs MODE", "--check", "--quiet",
+                    "--progress", "--version", "Exit status"):
             check(opt in out, "%s: usage text lacks %r" % (flag, opt))
     # --help wins over anything else on the line, even a bad option.
     rc, out, err = run([exe, "--bogus", "--help"])
@@ -121,6 +126,18 @@ def cmd_usage(exe, scenario):
         ([scenario, "--quiet=yes"], "--quiet takes no value"),
         ([scenario, "--quiet", "--progress"], "--quiet and --progress exclude each other"),
         ([scenario, scenario], "expected one scenario file, got 2 arguments"),
+        ([scenario, "--threads", "-1"], "--threads: expected an integer from 0 to 1024 (0: all hardware threads), got '-1'"),
+        ([scenario, "--threads", "1.5"], "--threads: expected an integer from 0 to 1024 (0: all hardware threads), got '1.5'"),
+        ([scenario, "--threads="], "--threads: expected an integer from 0 to 1024 (0: all hardware threads), got ''"),
+        ([scenario, "--threads", "+2"], "--threads: expected an integer from 0 to 1024"),
+        ([scenario, "--threads", "two"], "--threads: expected an integer from 0 to 1024"),
+        ([scenario, "--threads", "1025"], "--threads: expected an integer from 0 to 1024 (0: all hardware threads), got '1025'"),
+        ([scenario, "--threads", "99999999999999999999999"], "--threads: expected an integer from 0 to 1024"),
+        ([scenario, "--threads"], "--threads: expected a value after it"),
+        ([scenario, "--thread", "2"], "unknown option '--thread' (did you mean '--threads'?)"),
+        ([scenario, "--pairs", "linkd"], "--pairs: expected all, linked, none or auto, got 'linkd' (did you mean 'linked'?)"),
+        ([scenario, "--pairs="], "--pairs: expected all, linked, none or auto, got ''"),
+        ([scenario, "--pairs", "ALL"], "--pairs: expected all, linked, none or auto, got 'ALL'"),
     ]
     for args, expected in cases:
         rc, out, err = run([exe] + args)
@@ -209,7 +226,7 @@ def check_outputs(out_dir, stdout, opts):
     m = re.search(r"obstacles\.csv \((\d+) rows?\)", stdout)
     if check(m is not None, "summary lacks the obstacles.csv row count"):
         check(int(m.group(1)) == len(orows), "summary says %s obstacle rows, the file has %d" % (m.group(1), len(orows)))
-    check_metrics_outputs(out_dir, stdout, n, rows, times)
+    check_metrics_outputs(out_dir, stdout, n, rows, times, opts.get("pairs"))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -306,7 +323,8 @@ def episodes_text(e):
     return "%d episode%s, first at t = %s s" % (e["count"], "" if e["count"] == 1 else "s", "%.6g" % e["first_time"])
 
 
-def check_metrics_outputs(out_dir, stdout, n, traj, times):
+def check_metrics_outputs(out_dir, stdout, n, traj, times, expected_pairs=None):
+    """expected_pairs: the (a, b) rows pairs.csv holds per recorded time, in order; None: all."""
     paths = {k: os.path.join(out_dir, k) for k in ("metrics.csv", "pairs.csv", "summary.json")}
     for k, p in paths.items():
         if not check(os.path.isfile(p), "missing %s" % p):
@@ -332,9 +350,11 @@ def check_metrics_outputs(out_dir, stdout, n, traj, times):
     if check(m is not None, "summary lacks the metrics.csv row count"):
         check(int(m.group(1)) == len(mrows), "summary says %s metrics rows, the file has %d" % (m.group(1), len(mrows)))
 
-    # pairs.csv: every pair a < b at every recorded time, consistent with trajectories.csv.
+    # pairs.csv: every pair a < b (or the expected ones) at every recorded time, consistent with
+    # trajectories.csv.
     prows = read_csv(paths["pairs.csv"], PAIRS_HEADER)
-    pairs = [(a, b) for a in range(1, n + 1) for b in range(a + 1, n + 1)]
+    all_pairs = expected_pairs is None
+    pairs = [(a, b) for a in range(1, n + 1) for b in range(a + 1, n + 1)] if all_pairs else expected_pairs
     check(len(prows) == len(pairs) * len(times), "pairs.csv: %d rows, expected %d pairs x %d times" % (len(prows), len(pairs), len(times)))
     m = re.search(r"pairs\.csv \((\d+) rows?\)", stdout)
     if check(m is not None, "summary lacks the pairs.csv row count"):
@@ -352,6 +372,8 @@ def check_metrics_outputs(out_dir, stdout, n, traj, times):
         v = [number(x, where) for x in r]
         k = i // max(1, len(pairs))
         a, b = pairs[i % len(pairs)]
+        if not all_pairs:
+            check(r[3] == "1", "%s: linked %r in a linked-pairs file" % (where, r[3]))
         check((int(v[1]), int(v[2])) == (a, b), "%s: pair (%s, %s), expected (%d, %d)" % (where, r[1], r[2], a, b))
         check(k < len(times) and v[0] == times[k], "%s: t %s is not recorded time %d" % (where, r[0], k))
         check(r[3] in ("0", "1"), "%s: linked %r" % (where, r[3]))
@@ -364,9 +386,14 @@ def check_metrics_outputs(out_dir, stdout, n, traj, times):
         pv.append(v)
     for i, v in enumerate(met):
         rows_t = by_time.get(v[0], [])
-        if n >= 2 and rows_t:
+        if n >= 2 and rows_t and all_pairs:
             check(close(v[3], min(r[4] for r in rows_t)),
                   "metrics.csv t = %g: min_separation %g is not the smallest pairs.csv distance" % (v[0], v[3]))
+        elif n >= 2 and rows_t:
+            check(v[3] <= min(r[4] for r in rows_t) * (1 + 1e-8),
+                  "metrics.csv t = %g: min_separation %g above a pairs.csv distance" % (v[0], v[3]))
+        if not all_pairs and not pairs:
+            continue  # --pairs none: nothing to compare the errors with
         linked = [r for r in rows_t if r[3] == 1]
         want_f = max((r[8] for r in linked), default=0.0)
         want_v = max((r[9] for r in linked), default=0.0)
@@ -477,7 +504,7 @@ def check_metrics_outputs(out_dir, stdout, n, traj, times):
     every_step = js["steps"] + 1 == len(times)
     if n >= 2 and pv:
         csv_min = min(r[4] for r in pv)
-        if every_step:
+        if every_step and all_pairs:
             check(close(sep["distance"], csv_min), "min_separation %r, pairs.csv minimum %r" % (sep["distance"], csv_min))
             at = [r for r in pv if r[0] == sep["time"] and (int(r[1]), int(r[2])) == (sep["uav_a"], sep["uav_b"])]
             check(at and close(at[0][4], sep["distance"]), "pairs.csv has no row for min_separation %r" % sep)
@@ -511,7 +538,7 @@ def check_metrics_outputs(out_dir, stdout, n, traj, times):
         check(close(vc, want) if want is not None else vc is None,
               "velocity_consensus_time %r, metrics.csv gives %r" % (vc, want))
     # Collision episodes between UAVs, from pairs.csv.
-    if not any(near(r[4], th["safety_distance"]) for r in pv):
+    if all_pairs and not any(near(r[4], th["safety_distance"]) for r in pv):
         entries, first, inside = 0, None, set()
         for r in pv:
             key = (int(r[1]), int(r[2]))
@@ -595,6 +622,9 @@ def cmd_run(exe, scenario, out_dir, rest):
             opts["stderr"].append(next(it))
         elif a == "--json":
             opts.setdefault("json", []).append(next(it))
+        elif a == "--expect-pairs":  # "1-2,1-3" (in order) or "none"; default: every pair
+            spec = next(it)
+            opts["pairs"] = [] if spec == "none" else [tuple(int(x) for x in p.split("-")) for p in spec.split(",")]
         else:
             check(False, "cli_test.py run: unknown check " + a)
             finish()
@@ -730,6 +760,119 @@ def cmd_sigint(exe, scenario, out_dir):
     check(out == "", "a summary was printed after SIGINT%s" % show(rc, out, err))
 
 
+def comparable_stdout(out, out_dir):
+    """The terminal summary without what legitimately differs between two runs of one scenario:
+    the output directory and the wall time."""
+    lines = [l.replace(out_dir, "OUT") for l in out.splitlines() if not l.startswith("wall time ")]
+    return "\n".join(lines)
+
+
+def cmd_threads(exe, scenario, out_root, extra):
+    files = ["trajectories.csv", "obstacles.csv", "metrics.csv", "pairs.csv", "summary.json"]
+    runs = []
+    for threads in ("1", "3"):
+        out_dir = os.path.join(out_root, "threads_" + threads)
+        shutil.rmtree(out_dir, ignore_errors=True)
+        cmd = [exe, scenario, "--quiet", "--out", out_dir, "--threads", threads] + extra
+        rc, out, err = run(cmd, timeout=120)
+        if not check(rc == 0, "%s: exit status %d%s" % (" ".join(cmd), rc, show(rc, out, err))):
+            return
+        data = {}
+        for f in files:
+            with open(os.path.join(out_dir, f), "rb") as fh:
+                data[f] = fh.read()
+        runs.append((data, comparable_stdout(out, out_dir)))
+    (a, out_a), (b, out_b) = runs
+    # summary.json records no wall-clock time (if it ever does, it must be excluded here).
+    js = json.loads(a["summary.json"])
+    check(not any("wall" in k for k in js), "summary.json has a wall-clock key: %s" % list(js))
+    for f in files:
+        check(len(a[f]) > 0 and a[f] == b[f], "%s differs between --threads 1 and --threads 3" % f)
+    check(a["pairs.csv"].count(b"\n") > 1, "pairs.csv has no rows: the comparison is empty")
+    check(out_a == out_b, "the terminal summaries differ beyond the wall time:\n%s\n---\n%s" % (out_a, out_b))
+
+
+def swarm_yaml(n):
+    """n UAVs on a grid 8 m apart flying +x in formation past a field of small spheres placed in
+    the grid's gaps (within d_omax of the UAVs from the start); a ring graph i +- 1, i +- 2."""
+    cols = 20
+    lines = [
+        "name: swarm_%d" % n,
+        "algorithm: A4",
+        "time: {dt: 0.05, duration: 2.0, record_interval: 0.5}",
+        "stop: {when_all_arrived: true, arrival_tolerance: 2.0, arrival_speed: 1.0}",
+        "safety: {uav_separation: 2.0}",
+        "dynamics: {max_speed: 10.0}",
+        "controller:",
+        "  attractive: {switch_distance: 20.0}",
+        "  repulsive: {d_min: 1.0, d_max: 10.0, q: 0.5}",
+        "  inter_uav: {d_min: 2.0, d_max: 30.0}",
+        "  velocity_damping: 0.5",
+        "formation:",
+        "  target: [400, 0, 40]",
+        "uavs:",
+    ]
+    rows = (n + cols - 1) // cols
+    for k in range(n):
+        r, c = divmod(k, cols)
+        off = (8.0 * c - 4.0 * (cols - 1), 8.0 * r - 4.0 * (rows - 1), 0.0)
+        lines.append("  - {position: [%g, %g, 40], velocity: [2, 0, 0], offset: [%g, %g, 0]}"
+                     % (off[0], off[1], off[0], off[1]))
+    lines += ["graph:", "  undirected: true", "  adjacency:"]
+    edges = set()
+    for i in range(n):
+        for step in (1, 2):
+            j = (i + step) % n
+            if j != i:
+                edges.add((min(i, j), max(i, j)))
+    for i in range(n):
+        row = ["1" if (min(i, j), max(i, j)) in edges else "0" for j in range(n)]
+        lines.append("    - [" + ", ".join(row) + "]")
+    lines.append("obstacles:")
+    for r in range(0, rows - 1, 3):
+        for c in range(0, cols - 1, 3):
+            x = 8.0 * c - 4.0 * (cols - 1) + 4.0
+            y = 8.0 * r - 4.0 * (rows - 1) + 4.0
+            lines.append("  - {type: sphere, position: [%g, %g, 40], radius: 2}" % (x, y))
+    lines.append("  - {type: sphere, position: [90, 0, 40], radius: 5, motion: {to: [90, 80, 40], speed: 3}}")
+    pairs = sorted((a + 1, b + 1) for a, b in edges)
+    return "\n".join(lines) + "\n", pairs
+
+
+def cmd_swarm(exe, out_root, n):
+    n = int(n)
+    os.makedirs(out_root, exist_ok=True)
+    text, pairs = swarm_yaml(n)
+    scenario = os.path.join(out_root, "swarm_%d.yaml" % n)
+    with open(scenario, "w") as f:
+        f.write(text)
+    out_dir = os.path.join(out_root, "swarm_%d" % n)
+    shutil.rmtree(out_dir, ignore_errors=True)
+    cmd = [exe, scenario, "--quiet", "--out", out_dir]
+    start = time.time()
+    try:
+        rc, out, err = run(cmd, timeout=120)
+    except subprocess.TimeoutExpired:
+        check(False, "%s did not finish within 120 s" % " ".join(cmd))
+        return
+    wall = time.time() - start
+    print("%d UAVs: %.2f s wall" % (n, wall))
+    check(wall < 30, "%d UAVs took %.1f s, expected a few seconds" % (n, wall))
+    if not check(rc == 0, "%s: exit status %d%s" % (" ".join(cmd), rc, show(rc, out, err))):
+        return
+    check("NaN/Inf         none" in out, "summary lacks 'NaN/Inf none'%s" % show(rc, out, err))
+    n_obst = text.count("type: sphere")
+    opts = {"uavs": n, "interval": 0.5, "records": 5, "static": n_obst - 1, "moving": 1,
+            "pairs": pairs if n > 16 else None}
+    check_outputs(out_dir, out, opts)
+    if n > 16:
+        all_rows = n * (n - 1) // 2 * 5
+        m = re.search(r"pairs\.csv \((\d+) rows?\)", out)
+        check(m is not None and int(m.group(1)) == len(pairs) * 5 < all_rows,
+              "pairs.csv should hold only the %d graph edges x 5 times (all pairs: %d rows)"
+              % (len(pairs), all_rows))
+
+
 def main(argv):
     if len(argv) < 3:
         print(__doc__)
@@ -749,6 +892,11 @@ def main(argv):
         cmd_unwritable(exe, rest[0], rest[1])
     elif cmd == "sigint":
         cmd_sigint(exe, rest[0], rest[1])
+    elif cmd == "threads":
+        extra = rest[3:] if len(rest) > 2 and rest[2] == "--" else []
+        cmd_threads(exe, rest[0], rest[1], extra)
+    elif cmd == "swarm":
+        cmd_swarm(exe, rest[0], rest[1])
     else:
         print("unknown subcommand " + cmd)
         return 2
