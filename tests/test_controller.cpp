@@ -1,6 +1,8 @@
 // The per-UAV control law (Eq. 27) and the baselines of §5.2, as one UAV computes it on board.
 #include <catch2/catch.hpp>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
@@ -258,4 +260,228 @@ TEST_CASE("the integrator holds |v| <= v_max (Eq. 1) and is semi-implicit Euler 
   CHECK(a.position.isApprox(0.1 * a.velocity));  // x+ uses v+
   const AgentState<double> b = integrate(s, Vec3<double>(1e6, 0, 0), 0.1, p);
   CHECK(b.velocity.norm() == Approx(10.0));
+}
+
+TEMPLATE_TEST_CASE(
+    "invalid sensed obstacles are ignored exactly as validate(Obstacle) rejects them",
+    "[controller][degenerate]", float, double) {
+  using S = TestType;
+  const Controller<S> c(paper_params<S>(), uav1<S>());
+  Obstacle<S> good;
+  good.position = Vec3<S>(S(110), S(300), S(100));
+  good.radius = S(10);
+  const S inf = std::numeric_limits<S>::infinity(), nan = std::numeric_limits<S>::quiet_NaN();
+  std::vector<Obstacle<S>> bad;
+  for (S r : {S(0), S(-1), nan, inf}) {
+    Obstacle<S> o = good;
+    o.radius = r;
+    bad.push_back(o);
+  }
+  for (S h : {S(0), S(-2), nan, inf}) {
+    Obstacle<S> o = good;
+    o.shape = ObstacleShape::cylinder;
+    o.height = h;
+    bad.push_back(o);
+  }
+  for (int k = 0; k < 3; ++k)
+    for (S v : {nan, inf, -inf}) {
+      Obstacle<S> o = good;
+      o.position[k] = v;
+      bad.push_back(o);
+      o = good;
+      o.velocity[k] = v;
+      bad.push_back(o);
+    }
+  {
+    Obstacle<S> o = good;
+    o.shape = static_cast<ObstacleShape>(7);
+    bad.push_back(o);
+  }
+  AgentState<S> self;
+  self.position = Vec3<S>(S(100), S(300), S(120));
+  self.velocity = Vec3<S>(S(3), S(-3), S(0.5));
+  const auto run = [&](const std::vector<Obstacle<S>>& obstacles) {
+    ControlInput<S> in;
+    in.self = self;
+    in.obstacles = obstacles;
+    return c.step(in);
+  };
+  const ControlOutput<S> reference = run({good});
+  REQUIRE(reference.repulsive.norm() > 0);
+  for (const Obstacle<S>& o : bad) {
+    INFO("shape " << int(o.shape) << " radius " << o.radius << " height " << o.height << " at "
+                  << o.position.transpose() << " v " << o.velocity.transpose());
+    CHECK(validate(o) != nullptr);
+    const ControlOutput<S> out = run({good, o});
+    CHECK(out.acceleration == reference.acceleration);
+    CHECK(out.repulsive == reference.repulsive);
+  }
+  // A sphere's or hemisphere's height is not checked (validate ignores it), and the step uses it.
+  for (ObstacleShape shape : {ObstacleShape::sphere, ObstacleShape::hemisphere}) {
+    Obstacle<S> o = good;
+    o.shape = shape;
+    Obstacle<S> odd = o;
+    odd.height = nan;
+    CHECK(validate(odd) == nullptr);
+    CHECK(run({odd}).acceleration == run({o}).acceleration);
+  }
+}
+
+TEST_CASE("links are found whatever the order of links, messages and sensed UAVs", "[controller]") {
+  using S = double;
+  ControllerParams<S> p = paper_params<S>();
+  UavSetup<S> sorted = uav1<S>();
+  sorted.links = {{2, 2.0, 40.0}, {3, 0.5, 30.0}, {5, 1.5, 35.0}, {8, 3.0, 45.0}};
+  UavSetup<S> shuffled = sorted;
+  shuffled.links = {sorted.links[2], sorted.links[0], sorted.links[3], sorted.links[1]};
+  const Controller<S> a(p, sorted), b(p, shuffled);
+  AgentState<S> self;
+  self.position = Vec3<S>(100, 300, 120);
+  self.velocity = Vec3<S>(3, -3, 0.5);
+  std::vector<NeighbourMessage<S>> msgs;
+  std::vector<SensedUav<S>> sensed;
+  const int ids[] = {2, 3, 5, 8, 9};  // 9 is not a neighbour
+  for (int k = 0; k < 5; ++k) {
+    const Vec3<S> x = self.position + Vec3<S>(10.0 + 7 * k, -5.0 * k, 3.0 * k - 4);
+    msgs.push_back(message<S>(ids[k], x, Vec3<S>(3, -2.5 + k, 0), Vec3<S>(1.0 * k, 0, -1)));
+    sensed.push_back({ids[k], x});
+  }
+  const auto run = [&](const Controller<S>& c, std::vector<int> order) {
+    std::vector<NeighbourMessage<S>> m;
+    std::vector<SensedUav<S>> s;
+    for (int k : order) {
+      m.push_back(msgs[k]);
+      s.push_back(sensed[k]);
+    }
+    ControlInput<S> in;
+    in.self = self;
+    in.messages = m;
+    in.sensed_uavs = s;
+    return c.step(in);
+  };
+  const ControlOutput<S> ref = run(a, {0, 1, 2, 3, 4});
+  CHECK(ref.messages_used == 4);
+  CHECK(ref.messages_ignored == 1);
+  // The same sums from the kernels, link by link.
+  FieldScales<S> sc;
+  Vec3<S> u_c = Vec3<S>::Zero(), f_uav = Vec3<S>::Zero();
+  const auto own = formation_error<S>(self, sorted.formation_offset, Vec3<S>::Zero());
+  for (int k = 0; k < 4; ++k) {
+    const Link<S>& l = sorted.links[k];
+    u_c += consensus_term(
+        own, formation_error<S>(msgs[k].state, msgs[k].formation_offset, Vec3<S>::Zero()), l.weight,
+        p.gains);
+    f_uav += inter_uav_force(self.position, sensed[k].position, l.weight, l.expected_distance,
+                             p.inter_uav, sc)
+                 .force;
+  }
+  CHECK((ref.consensus - u_c).norm() <= 1e-12 * u_c.norm());
+  CHECK((ref.inter_uav - f_uav).norm() <= 1e-12 * f_uav.norm());
+  for (const auto& order : std::vector<std::vector<int>>{
+           {4, 3, 2, 1, 0}, {2, 0, 4, 1, 3}, {1, 1, 0, 3, 2, 4}, {3, 2, 1, 0, 4}}) {
+    for (const Controller<S>* c : {&a, &b}) {
+      const ControlOutput<S> out = run(*c, order);
+      const bool repeats = order.size() == 6;  // message from UAV 3 twice: counted twice
+      CHECK(out.messages_used == (repeats ? 5u : 4u));
+      if (repeats) continue;
+      CHECK((out.consensus - ref.consensus).norm() <= 1e-12 * ref.consensus.norm());
+      CHECK((out.inter_uav - ref.inter_uav).norm() <= 1e-12 * ref.inter_uav.norm());
+      CHECK((out.acceleration - ref.acceleration).norm() <= 1e-12 * ref.acceleration.norm());
+    }
+  }
+}
+
+TEST_CASE("every surface-point rule and distance backend gives the kernels' repulsion",
+          "[controller]") {
+  using S = double;
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Obstacle<S> cyl, dome, ball;
+  cyl.shape = ObstacleShape::cylinder;
+  cyl.position = Vec3<S>(0, 0, 0);
+  cyl.radius = 10;
+  cyl.height = 80;
+  dome.shape = ObstacleShape::hemisphere;
+  dome.position = Vec3<S>(0, 0, 0);
+  dome.radius = 30;
+  ball.position = Vec3<S>(0, 0, 50);
+  ball.radius = 12;
+  ball.velocity = Vec3<S>(1, 2, 0);
+  for (SurfacePointRule rule : {SurfacePointRule::closest_point, SurfacePointRule::centre_line})
+    for (DistanceBackend backend : {DistanceBackend::closed_form, DistanceBackend::fcl}) {
+      ControllerParams<S> p = paper_params<S>();
+      p.surface_point = rule;
+      p.distance_backend = backend;
+      p.scales.length_unit = 10;
+      p.scales.velocity_unit = 2;
+      const Controller<S> c(p, uav1<S>());
+      RepulsiveParams<S> rp = p.repulsive;
+      rp.d_min /= 10;
+      rp.d_max /= 10;
+      int checked = 0;
+      for (int k = 0; k < 300; ++k) {
+        const Obstacle<S>& o = k % 3 == 0 ? cyl : (k % 3 == 1 ? dome : ball);
+        const Vec3<S> x = o.geometric_centre() + Vec3<S>(45 * u(rng), 45 * u(rng), 45 * u(rng));
+        const SurfacePoint<S> sp =
+            rule == SurfacePointRule::centre_line
+                ? centre_line_surface_point(o, x)
+                : (backend == DistanceBackend::fcl ? closest_surface_point_fcl(o, x)
+                                                   : closest_surface_point(o, x));
+        if (!(sp.signed_distance > p.repulsive.d_min && sp.signed_distance <= p.repulsive.d_max))
+          continue;
+        ObstacleView<S> view;
+        view.surface_point = sp.point / 10;
+        view.normal = sp.normal;
+        view.distance = sp.signed_distance / 10;
+        view.centre = o.geometric_centre() / 10;
+        view.speed = o.speed() / 2;
+        const Vec3<S> expected =
+            repulsive_force(Vec3<S>(x / 10), Vec3<S>(uav1<S>().target / 10), view, rp, p.scales)
+                .force;
+        const std::vector<Obstacle<S>> obstacles = {o};
+        ControlInput<S> in;
+        in.self.position = x;
+        in.obstacles = obstacles;
+        const ControlOutput<S> out = c.step(in);
+        INFO("rule " << int(rule) << " backend " << int(backend) << " x " << x.transpose());
+        CHECK((out.repulsive - expected).norm() <= 1e-9 * expected.norm());
+        ++checked;
+      }
+      CHECK(checked > 30);
+    }
+}
+
+TEST_CASE("more obstacles than one batch holds are all summed", "[controller]") {
+  using S = double;
+  ControllerParams<S> p = paper_params<S>();
+  const Controller<S> c(p, uav1<S>());
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> u(-1, 1);
+  AgentState<S> self;
+  self.position = Vec3<S>(100, 300, 120);
+  std::vector<Obstacle<S>> obstacles;
+  Vec3<S> expected = Vec3<S>::Zero();
+  FieldScales<S> sc;
+  int in_range = 0;
+  for (int k = 0; k < 45; ++k) {
+    Obstacle<S> o;
+    o.radius = 3;
+    Vec3<S> dir(u(rng), u(rng), u(rng));
+    dir.normalize();
+    o.position = self.position + (o.radius + 2.5 + 20 * std::abs(u(rng))) * dir;  // some beyond
+    if (k % 5 == 0) o.velocity = Vec3<S>(1, 0, 0);
+    obstacles.push_back(o);
+    const SurfacePoint<S> sp = closest_surface_point(o, self.position);
+    if (sp.signed_distance > p.repulsive.d_max) continue;
+    ++in_range;
+    ObstacleView<S> view{sp.point, sp.normal, sp.signed_distance, o.geometric_centre(), o.speed()};
+    expected += repulsive_force(self.position, uav1<S>().target, view, p.repulsive, sc).force;
+  }
+  REQUIRE(in_range > 20);  // more than one batch of 16
+  ControlInput<S> in;
+  in.self = self;
+  in.obstacles = obstacles;
+  const ControlOutput<S> out = c.step(in);
+  CHECK_FALSE(out.barrier);
+  CHECK((out.repulsive - expected).norm() <= 1e-9 * expected.norm());
 }

@@ -8,7 +8,10 @@
 // eps^(2/3) |U| / L. The kernels' potentials are power laws in d of order at most 4 (1/d^2 times
 // 1/d^2 terms) whose third derivative is at most ~5*6*7/6 = 35 |U| / L^3 relative; with a margin
 // for the float evaluation of U itself we allow 200 eps^(2/3) (|U| / L + |F|).
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "iapf/fields/attractive.hpp"
@@ -276,4 +279,206 @@ TEST_CASE("below d_umin the inter-UAV field is zero as printed, or a barrier if 
   CHECK(f.barrier);
   CHECK(f.force.allFinite());
   CHECK(f.force.norm() == Approx(1.0));
+}
+
+// --- Fast paths of the control step (issue 4): each must agree with the plain kernel. ---
+
+namespace {
+
+// Distance from a to b in units in the last place of b.
+double ulps(double a, double b) {
+  const double u =
+      std::nextafter(std::abs(b), std::numeric_limits<double>::infinity()) - std::abs(b);
+  return std::abs(a - b) / u;
+}
+
+}  // namespace
+
+TEST_CASE("atan2_upper is within 2 ulp (4.5e-16 rad) of std::atan2 on [0, pi]", "[fields]") {
+  double worst_abs = 0, worst_ulp = 0;
+  const auto check = [&](double y, double x) {
+    const double fast = detail::atan2_upper(y, x), ref = std::atan2(y, x);
+    worst_abs = std::max(worst_abs, std::abs(fast - ref));
+    worst_ulp = std::max(worst_ulp, ref == 0 ? (fast == 0 ? 0.0 : 1e300) : ulps(fast, ref));
+  };
+  // Dense sweep of the half circle at two radii.
+  const int n = 400000;
+  for (int i = 0; i <= n; ++i) {
+    const double t = M_PI * i / n;
+    check(std::sin(t), std::cos(t));
+    check(3e5 * std::sin(t), 3e5 * std::cos(t));
+  }
+  // Angles from 1e-300 rad up to 1 rad away from 0, pi/2 and pi, and tiny ratios.
+  for (double e = 1e-300; e < 1; e *= 1.05) {
+    for (double c : {0.0, M_PI / 2, M_PI})
+      for (double s : {-1.0, 1.0}) {
+        const double t = c + s * e;
+        if (t >= 0 && t <= M_PI) check(std::sin(t), std::cos(t));
+      }
+    check(e, 1.0);
+    check(e, -1.0);
+    check(1.0, e);
+    check(1.0, -e);
+  }
+  // Random arguments over 40 decades, both signs of x.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 200000; ++i)
+    check(std::abs(u(rng)) * std::pow(10.0, 20 * u(rng)), u(rng) * std::pow(10.0, 20 * u(rng)));
+  INFO("worst " << worst_abs << " rad, " << worst_ulp << " ulp");
+  CHECK(worst_abs <= 4.5e-16);
+  CHECK(worst_ulp <= 2.0);
+  // Arguments the reduction does not handle go to std::atan2: exact there.
+  CHECK(detail::atan2_upper(0.0, 0.0) == 0.0);
+  CHECK(detail::atan2_upper(0.0, -0.0) == std::atan2(0.0, -0.0));
+  CHECK(detail::atan2_upper(0.0, -1.0) == std::atan2(0.0, -1.0));
+  CHECK(detail::atan2_upper(1.0, 0.0) == std::atan2(1.0, 0.0));
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK(detail::atan2_upper(inf, inf) == std::atan2(inf, inf));
+  CHECK(detail::atan2_upper(inf, -3.0) == std::atan2(inf, -3.0));
+  CHECK(std::isnan(detail::atan2_upper(std::nan(""), 1.0)));
+  // float: evaluated in double and rounded, within 1 float ulp of std::atan2(float, float).
+  float worst_f = 0;
+  for (int i = 0; i <= n; ++i) {
+    const float t = static_cast<float>(M_PI * i / n);
+    const float y = std::sin(t), x = std::cos(t);
+    const float fast = detail::atan2_upper(y, x), ref = std::atan2(y, x);
+    const float u1 =
+        std::nextafter(std::abs(ref), std::numeric_limits<float>::infinity()) - std::abs(ref);
+    worst_f = std::max(worst_f, std::abs(fast - ref) / u1);
+  }
+  CHECK(worst_f <= 1.0f);
+}
+
+TEMPLATE_TEST_CASE("the per-step target terms give the kernels' values (q = 0.5 and general q)",
+                   "[fields]", float, double) {
+  using S = TestType;
+  std::mt19937 rng(23);
+  FieldScales<S> sc;
+  const S tol = std::is_same_v<S, float> ? S(2e-5) : S(1e-12);  // relative
+  for (S q : {S(0.2), S(0.5), S(0.9)}) {
+    RepulsiveParams<S> p;
+    p.d_min = S(0.2);
+    p.d_max = S(2);
+    p.q = q;
+    for (int k = 0; k < 300; ++k) {
+      const Vec3<S> x(uniform<S>(rng, -10, 10), uniform<S>(rng, -10, 10), uniform<S>(rng, 0, 10));
+      const Vec3<S> target = x + uniform<S>(rng, 0.5, 60) * random_direction<S>(rng);
+      const RepulsiveTargetTerms<S> t = repulsive_target_terms(x, target, p);
+      const S r = (x - target).norm();
+      CHECK(std::abs(t.r_q - std::pow(r, q)) <= tol * std::pow(r, q));
+      const Vec3<S> pull = S(0.5) * q * std::pow(r, q - S(1)) * Vec3<S>((x - target) / r);
+      CHECK((t.target_pull - pull).norm() <= tol * pull.norm());
+      // One obstacle: a sphere of radius 1 about 0.3..1.9 away, static or moving.
+      const Vec3<S> n = random_direction<S>(rng);
+      const S d = uniform<S>(rng, 0.25, 1.95);
+      ObstacleView<S> o;
+      o.centre = x - (S(1) + d) * n;
+      o.surface_point = x - d * n;
+      o.normal = n;
+      o.distance = d;
+      o.speed = k % 2 ? S(0.7) : S(0);
+      CHECK(std::abs(planning_angle(t, o.centre) - planning_angle(x, target, o.centre)) <=
+            S(4) * std::numeric_limits<S>::epsilon());
+      const Vec3<S> a = repulsive_force(x, target, o, p, sc).force;
+      const Vec3<S> b = repulsive_force(t, o, n, p, sc).force;
+      const Vec3<S> c = repulsive_force(t, o, p, sc).force;
+      CHECK((a - b).norm() <= S(8) * tol * a.norm());
+      CHECK((a - c).norm() <= S(8) * tol * a.norm());
+      // Also the attractive overload that takes ||x - x_t||.
+      AttractiveParams<S> ap;
+      ap.switch_distance = S(4);
+      CHECK(attractive_force(x, target, ap, sc).force ==
+            attractive_force(Vec3<S>(x - target), r, ap, sc).force);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("batched repulsive and inter-UAV kernels equal the per-term kernels", "[fields]",
+                   float, double) {
+  using S = TestType;
+  std::mt19937 rng(29);
+  FieldScales<S> sc;
+  RepulsiveParams<S> p;
+  p.d_min = S(0.2);
+  p.d_max = S(2);
+  InterUavParams<S> ip;
+  ip.d_min = S(0.5);
+  ip.d_max = S(10);
+  ip.inner_region = InnerRegion::barrier;
+  const S tol = std::is_same_v<S, float> ? S(1e-5) : S(1e-13);
+  for (int round = 0; round < 50; ++round) {
+    const Vec3<S> x(uniform<S>(rng, -10, 10), uniform<S>(rng, -10, 10), uniform<S>(rng, 0, 10));
+    const Vec3<S> target = x + uniform<S>(rng, 0.5, 60) * random_direction<S>(rng);
+    const RepulsiveTargetTerms<S> t = repulsive_target_terms(x, target, p);
+    ObstacleBatch<S, 16> batch;
+    ForceSum<S> expected;
+    const std::size_t m = 1 + round % 16;
+    for (std::size_t i = 0; i < m; ++i) {
+      const Vec3<S> n = random_direction<S>(rng);
+      const S d = uniform<S>(rng, -0.5, 2.5);  // beyond d_omax, inside d_omin, in between
+      ObstacleView<S> o;
+      o.centre = x - (S(1) + d) * n;
+      o.normal = n;
+      o.distance = d;
+      o.speed = i % 4 == 3 ? S(0.5) : S(0);
+      expected.add(repulsive_force(t, o, n, p, sc));
+      batch.distance[i] = d;
+      batch.normal[i] = n;
+      batch.gradient[i] = n;
+      batch.centre[i] = o.centre;
+      batch.speed[i] = o.speed;
+      batch.size = i + 1;
+    }
+    ForceSum<S> got;
+    repulsive_forces(t, batch, p, sc, got);
+    CHECK(got.any_barrier == expected.any_barrier);
+    CHECK((got.finite - expected.finite).norm() <= tol * (S(1) + expected.finite.norm()));
+    CHECK((got.barrier - expected.barrier).norm() <= tol * (S(1) + expected.barrier.norm()));
+
+    PairBatch<S, 16> pairs;
+    ForceSum<S> expected_uav;
+    for (InterUavAttraction mode : {InterUavAttraction::literal, InterUavAttraction::deviation}) {
+      ip.attraction = mode;
+      pairs.size = 0;
+      expected_uav = ForceSum<S>();
+      for (std::size_t i = 0; i < m; ++i) {
+        const Vec3<S> xj = x + uniform<S>(rng, 0.1, 12) * random_direction<S>(rng);
+        const S w = uniform<S>(rng, 0.5, 3), de = uniform<S>(rng, 1, 6);
+        expected_uav.add(inter_uav_force(x, xj, w, de, ip, sc));
+        pairs.diff[i] = x - xj;
+        pairs.weight[i] = w;
+        pairs.expected_distance[i] = de;
+        pairs.size = i + 1;
+      }
+      ForceSum<S> got_uav;
+      inter_uav_forces(pairs, ip, sc, got_uav);
+      CHECK(got_uav.any_barrier == expected_uav.any_barrier);
+      CHECK((got_uav.finite - expected_uav.finite).norm() <=
+            tol * (S(1) + expected_uav.finite.norm()));
+      CHECK((got_uav.barrier - expected_uav.barrier).norm() <=
+            tol * (S(1) + expected_uav.barrier.norm()));
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("saturate_fast returns what saturate returns", "[fields]", float, double) {
+  using S = TestType;
+  std::mt19937 rng(31);
+  const S inf = std::numeric_limits<S>::infinity();
+  const S big = std::numeric_limits<S>::max();
+  for (S limit : {S(1e-3), S(1), S(1e6), big, inf}) {
+    const S scale = limit < big / S(4) ? limit : S(1e30);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3<S> v = uniform<S>(rng, 0, 2) * scale * random_direction<S>(rng);
+      const Vec3<S> a = detail::saturate(v, limit), b = detail::saturate_fast(v, limit);
+      CHECK((a - b).norm() <= S(4) * std::numeric_limits<S>::epsilon() * a.norm());
+    }
+    const S nan = std::numeric_limits<S>::quiet_NaN();
+    for (const Vec3<S>& v :
+         {Vec3<S>(inf, 0, 0), Vec3<S>(nan, 1, 2), Vec3<S>(big, big, -big), Vec3<S>(0, 0, 0)}) {
+      const Vec3<S> a = detail::saturate(v, limit), b = detail::saturate_fast(v, limit);
+      CHECK(a == b);
+    }
+  }
 }

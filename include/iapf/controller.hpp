@@ -8,6 +8,8 @@
 // is noexcept, allocates nothing and returns a finite, bounded acceleration for every input.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -260,7 +262,7 @@ class Controller {
     ControlOutput<S> out;
     if (!ok()) return out;  // unreachable with exceptions; a zero command otherwise
     const Algorithm alg = params_.algorithm;
-    const S inv_l = S(1) / params_.scales.length_unit;
+    const S inv_l = inv_length_unit_;
     if (!in.self.position.allFinite() || !in.self.velocity.allFinite()) {
       out.invalid_state = true;  // nothing sensible to act on: a zero command
       return out;
@@ -271,70 +273,97 @@ class Controller {
     const FieldScales<S>& sc = params_.scales;
     const S gamma3 = params_.gains.gamma3;
 
-    Vec3<S> barrier_push = Vec3<S>::Zero();
-    bool barrier = false;
-    const auto add = [&](const FieldForce<S>& f, Vec3<S>& sum) {
-      if (f.barrier) {
-        barrier = true;
-        barrier_push += f.force;
-      } else {
-        sum += f.force;
-      }
-    };
+    // Everything of Eq. 13-20 that depends only on the UAV and its target (r = ||x - x_t||,
+    // r^q, r^(q-1) n_t), computed once for the attractive field and all m obstacles.
+    const bool classic = alg == Algorithm::classic_apf;
+    RepulsiveTargetTerms<S> tt;
+    if (!classic) tt = repulsive_target_terms(xs, ts, repulsive_);
 
-    // Attractive field: Eq. 7 (A1) or Eq. 13 (A2-A4).
-    Vec3<S> f_att = alg == Algorithm::classic_apf
-                        ? classic_attractive_force(xs, ts, classic_, sc).force
-                        : attractive_force(xs, ts, attractive_, sc).force;
+    // Attractive field: Eq. 7 (A1) or Eq. 13 (A2-A4); e = x - x_t = -(x_t - x) exactly.
+    Vec3<S> f_att =
+        classic
+            ? classic_attractive_force(xs, ts, classic_, sc).force
+            : attractive_force(Vec3<S>(-tt.to_target), tt.to_target.norm(), attractive_, sc).force;
 
-    // Repulsive fields: Eq. 9 (A1) or Eq. 17 (A2-A4), summed over o = 1..m (Eq. 27).
-    Vec3<S> f_rep = Vec3<S>::Zero();
-    const S reach = alg == Algorithm::classic_apf ? params_.classic.influence_distance
-                                                  : params_.repulsive.d_max;
+    // Repulsive fields: Eq. 9 (A1) or Eq. 17 (A2-A4), summed over o = 1..m (Eq. 27). For A2-A4
+    // the obstacles in range are gathered in batches and evaluated together (repulsive_forces).
+    ForceSum<S> rep;
+    const S reach = classic ? params_.classic.influence_distance : params_.repulsive.d_max;
+    const bool centre_line = params_.surface_point == SurfacePointRule::centre_line;
+    ObstacleBatch<S, 16> batch;
     for (const Obstacle<S>& o : in.obstacles) {
       if (!valid_obstacle(o)) continue;
       const SurfacePoint<S> sp = surface_point(o, self.position);
       if (!(sp.signed_distance <= reach)) continue;  // out of range (or NaN): no force
-      if (alg == Algorithm::classic_apf) {
-        add(classic_repulsive_force(sp.signed_distance * inv_l, sp.normal, classic_, sc), f_rep);
+      if (classic) {
+        rep.add(classic_repulsive_force(sp.signed_distance * inv_l, sp.normal, classic_, sc));
+        continue;
+      }
+      const std::size_t i = batch.size++;
+      batch.distance[i] = sp.signed_distance * inv_l;
+      batch.normal[i] = sp.normal;
+      batch.centre[i] = o.geometric_centre() * inv_l;
+      // v_o = ||v||, Obstacle::speed(); static obstacles (v = 0) skip the square root.
+      const S v2 = o.velocity.squaredNorm();
+      batch.speed[i] = v2 > S(0) ? std::sqrt(v2) * inv_velocity_unit_ : S(0);
+      if (centre_line) {
+        // grad ||x - x_op|| is the centre-line direction, not the surface normal.
+        Vec3<S> n_o = detail::unit_or_zero(Vec3<S>(xs - sp.point * inv_l));
+        batch.gradient[i] = n_o.isZero() ? sp.normal : n_o;
       } else {
-        ObstacleView<S> view;
-        view.surface_point = sp.point * inv_l;
-        view.normal = sp.normal;
-        view.distance = sp.signed_distance * inv_l;
-        view.centre = o.geometric_centre() * inv_l;
-        view.speed = o.speed() / params_.scales.velocity_unit;
-        add(repulsive_force(xs, ts, view, repulsive_, sc), f_rep);
+        // For the closest point (closed form or FCL) grad ||x - x_op|| = (x - x_op) / d is the
+        // returned outward normal.
+        batch.gradient[i] = sp.normal;
+      }
+      if (batch.full()) {
+        repulsive_forces(tt, batch, repulsive_, sc, rep);
+        batch.size = 0;
       }
     }
-
-    // Inter-UAV field over the sensed set N_bar_i(t), weighted by a_ij (Eq. 21-24, 27).
-    Vec3<S> f_uav = Vec3<S>::Zero();
-    if (alg != Algorithm::classic_apf) {
+    if (batch.size > 0) repulsive_forces(tt, batch, repulsive_, sc, rep);
+    // Inter-UAV field over the sensed set N_bar_i(t), weighted by a_ij (Eq. 21-24, 27). Linked
+    // UAVs are gathered in batches and evaluated together (inter_uav_forces).
+    ForceSum<S> uav;
+    if (!classic) {
+      PairBatch<S, 16> pairs;
+      std::size_t hint = 0;
       for (const SensedUav<S>& s : in.sensed_uavs) {
-        if (s.id == setup_.id || !s.position.allFinite()) continue;
-        const Link<S>* link = find_link(s.id);
+        if (s.id == setup_.id || !(detail::finite_probe(s.position) == S(0))) continue;
+        const LinkTerms* link = find_link(s.id, hint);
         const Vec3<S> xj = s.position * inv_l;
         if (link) {
-          const S w = alg == Algorithm::ref27 ? S(1) : link->weight;
-          add(inter_uav_force(xs, xj, w, link->expected_distance * inv_l, inter_uav_, sc), f_uav);
+          const std::size_t i = pairs.size++;
+          pairs.diff[i] = xs - xj;
+          pairs.weight[i] = link->field_weight;
+          pairs.expected_distance[i] = link->expected_distance;
+          if (pairs.full()) {
+            inter_uav_forces(pairs, inter_uav_, sc, uav);
+            pairs.size = 0;
+          }
         } else {
           // Not a communication neighbour: only the repulsive branch, with its own weight and
           // reference distance (there is no expected distance to attract to).
-          const S d_ref = params_.unlinked_distance * inv_l;
-          if ((xs - xj).norm() >= d_ref && (xs - xj).norm() >= inter_uav_.d_min) continue;
-          add(inter_uav_force(xs, xj, params_.unlinked_weight, d_ref, inter_uav_, sc), f_uav);
+          const S d_ref = unlinked_distance_;
+          const S d = (xs - xj).norm();
+          if (d >= d_ref && d >= inter_uav_.d_min) continue;
+          uav.add(inter_uav_force(xs, xj, params_.unlinked_weight, d_ref, inter_uav_, sc));
         }
       }
+      if (pairs.size > 0) inter_uav_forces(pairs, inter_uav_, sc, uav);
     }
+    const Vec3<S> f_rep = rep.finite;
+    const Vec3<S> f_uav = uav.finite;
+    const bool barrier = rep.any_barrier || uav.any_barrier;
+    const Vec3<S> barrier_push = rep.barrier + uav.barrier;
 
     // Improved consensus protocol, Eq. 25-26 (A3, A4).
     Vec3<S> u_c = Vec3<S>::Zero();
     const FormationError<S> own =
         formation_error(self, setup_.formation_offset, setup_.expected_velocity);
     const bool use_consensus = alg == Algorithm::ref27 || alg == Algorithm::iapf_consensus;
+    std::size_t hint = 0;
     for (const NeighbourMessage<S>& m : in.messages) {
-      const Link<S>* link = find_link(m.sender);
+      const LinkTerms* link = find_link(m.sender, hint);
       const bool fresh = in.time - m.stamp <= params_.message_timeout;
       if (!link || !fresh || !message_finite(m)) {
         ++out.messages_ignored;
@@ -360,14 +389,24 @@ class Controller {
       const Vec3<S> dir = detail::unit_or_zero(barrier_push);
       if (!dir.isZero()) u = params_.max_acceleration * dir;
     }
-    out.acceleration = detail::saturate(u, params_.max_acceleration);
+    out.acceleration = detail::saturate_fast(u, params_.max_acceleration);
     return out;
   }
 
  private:
+  /// One link as the step uses it: lengths already in the field's length unit.
+  struct LinkTerms {
+    int neighbour = -1;
+    S weight = S(0);             ///< a_ij (Eq. 25)
+    S field_weight = S(0);       ///< a_ij in Eq. 22, or 1 for A3 (ref. [27] has no weights)
+    S expected_distance = S(0);  ///< d_uij / length_unit
+  };
+
   void precompute() {
     // Kernel parameters in the field's length unit (FieldScales::length_unit).
     const S l = params_.scales.length_unit;
+    inv_length_unit_ = S(1) / l;
+    inv_velocity_unit_ = S(1) / params_.scales.velocity_unit;
     attractive_ = params_.attractive;
     attractive_.switch_distance /= l;
     repulsive_ = params_.repulsive;
@@ -379,11 +418,41 @@ class Controller {
     inter_uav_.d_max /= l;
     classic_ = params_.classic;
     classic_.influence_distance /= l;
+    unlinked_distance_ = params_.unlinked_distance * inv_length_unit_;
+    // Links sorted by neighbour id: find_link() is a hint check, then a binary search.
+    links_.clear();
+    links_.reserve(setup_.links.size());
+    for (const Link<S>& k : setup_.links) {
+      LinkTerms t;
+      t.neighbour = k.neighbour;
+      t.weight = k.weight;
+      t.field_weight = params_.algorithm == Algorithm::ref27 ? S(1) : k.weight;
+      t.expected_distance = k.expected_distance * inv_length_unit_;
+      links_.push_back(t);
+    }
+    std::sort(links_.begin(), links_.end(),
+              [](const LinkTerms& a, const LinkTerms& b) { return a.neighbour < b.neighbour; });
   }
 
-  const Link<S>* find_link(int id) const noexcept {
-    for (const Link<S>& l : setup_.links)
-      if (l.neighbour == id) return &l;
+  /// The link to UAV `id`, or nullptr. `hint` is where the previous lookup ended: inputs in id
+  /// order (the simulator's messages and sensed UAVs) hit it without searching.
+  const LinkTerms* find_link(int id, std::size_t& hint) const noexcept {
+    const std::size_t n = links_.size();
+    if (hint < n && links_[hint].neighbour == id) return &links_[hint++];
+    std::size_t lo = 0, len = n;
+    while (len > 0) {
+      const std::size_t half = len / 2;
+      if (links_[lo + half].neighbour < id) {
+        lo += half + 1;
+        len -= half + 1;
+      } else {
+        len = half;
+      }
+    }
+    if (lo < n && links_[lo].neighbour == id) {
+      hint = lo + 1;
+      return &links_[lo];
+    }
     return nullptr;
   }
 
@@ -395,11 +464,24 @@ class Controller {
   }
 
   /// A sensed obstacle that is not a valid shape (non-finite, non-positive size) is ignored.
-  static bool valid_obstacle(const Obstacle<S>& o) noexcept { return iapf::validate(o) == nullptr; }
+  /// Accepts exactly what iapf::validate(o) accepts (tested), without a branch per field.
+  static bool valid_obstacle(const Obstacle<S>& o) noexcept {
+    const S inf = std::numeric_limits<S>::infinity();
+    const bool finite = detail::finite_probe(o.position) + detail::finite_probe(o.velocity) == S(0);
+    const bool cylinder = o.shape == ObstacleShape::cylinder;
+    const bool shape =
+        cylinder || o.shape == ObstacleShape::sphere || o.shape == ObstacleShape::hemisphere;
+    const bool radius = o.radius > S(0) && o.radius < inf;
+    const bool height = !cylinder || (o.height > S(0) && o.height < inf);
+    return finite & shape & radius & height;
+  }
 
+  /// Every field of the message is finite (one comparison: see detail::finite_probe).
   static bool message_finite(const NeighbourMessage<S>& m) noexcept {
-    return std::isfinite(m.stamp) && m.state.position.allFinite() && m.state.velocity.allFinite() &&
-           m.formation_offset.allFinite() && m.expected_velocity.allFinite();
+    using detail::finite_probe;
+    return finite_probe(m.stamp) + finite_probe(m.state.position) + finite_probe(m.state.velocity) +
+               finite_probe(m.formation_offset) + finite_probe(m.expected_velocity) ==
+           S(0);
   }
 
   ControllerParams<S> params_;
@@ -409,6 +491,10 @@ class Controller {
   RepulsiveParams<S> repulsive_;
   InterUavParams<S> inter_uav_;
   ClassicApfParams<S> classic_;
+  S inv_length_unit_ = S(1);
+  S inv_velocity_unit_ = S(1);
+  S unlinked_distance_ = S(10);   ///< unlinked_distance / length_unit
+  std::vector<LinkTerms> links_;  ///< setup_.links sorted by neighbour id
 };
 
 }  // namespace iapf

@@ -62,6 +62,18 @@ inline bool all_finite(const Vec3<S>& v) noexcept {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
+/// 0 for a finite x, NaN for an infinite or NaN one (x - x, the test Eigen's allFinite() uses);
+/// sums of these test many values for finiteness with one comparison.
+template <class S>
+inline S finite_probe(S x) noexcept {
+  return x - x;
+}
+
+template <class S>
+inline S finite_probe(const Vec3<S>& v) noexcept {
+  return (v.x() - v.x()) + (v.y() - v.y()) + (v.z() - v.z());
+}
+
 /// v / |v|, or zero when |v| is below tiny_length (coincident points have no direction).
 template <class S>
 inline Vec3<S> unit_or_zero(const Vec3<S>& v, S norm) noexcept {
@@ -92,6 +104,16 @@ inline Vec3<S> saturate(const Vec3<S>& v, S limit) noexcept {
   const S n = w.norm();  // in [1, sqrt(3)]
   if (m <= limit / n) return v;
   return w * (limit / n);
+}
+
+/// saturate(v, limit) with a fast path for the common case: a v whose squared norm is finite and at
+/// most limit^2 is returned unchanged (saturate() returns it unchanged too, up to the rounding of
+/// the comparison at |v| = limit). Non-finite, overflowing or too long vectors go to saturate().
+template <class S>
+inline Vec3<S> saturate_fast(const Vec3<S>& v, S limit) noexcept {
+  const S n2 = v.squaredNorm();  // NaN for a NaN component, +inf for an infinite one
+  if (n2 <= limit * limit && n2 < std::numeric_limits<S>::infinity()) return v;
+  return saturate(v, limit);
 }
 
 }  // namespace detail

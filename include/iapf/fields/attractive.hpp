@@ -42,14 +42,23 @@ inline S attractive_potential(const Vec3<S>& x, const Vec3<S>& target, S alpha) 
   return S(0.5) * alpha * (x - target).squaredNorm();
 }
 
+/// F_uti = -alpha(rho) e of Eq. (13), from e = x - x_t and its norm ||x - x_t|| (a control step
+/// computes that norm once for Eq. 13-15 and Eq. 16-17).
+template <class S>
+inline FieldForce<S> attractive_force(const Vec3<S>& e, S distance_to_target,
+                                      const AttractiveParams<S>& p,
+                                      const FieldScales<S>& scales) noexcept {
+  const S alpha = attractive_gain(distance_to_target, p, scales.exponent_cap);
+  return detail::bounded(Vec3<S>(-alpha * e), scales.force_limit);
+}
+
 /// F_uti = -grad U_uti = -alpha(rho) (x - x_t), Eq. (13) with the gain of Eq. (14)-(15).
 template <class S>
 inline FieldForce<S> attractive_force(const Vec3<S>& x, const Vec3<S>& target,
                                       const AttractiveParams<S>& p,
                                       const FieldScales<S>& scales) noexcept {
   const Vec3<S> e = x - target;
-  const S alpha = attractive_gain(e.norm(), p, scales.exponent_cap);
-  return detail::bounded(Vec3<S>(-alpha * e), scales.force_limit);
+  return attractive_force(e, e.norm(), p, scales);
 }
 
 }  // namespace iapf

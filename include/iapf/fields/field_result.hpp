@@ -17,6 +17,25 @@ struct FieldForce {
   bool barrier = false;
 };
 
+/// A sum of field terms (Eq. 27 sums F_uopi over the obstacles and F_uij over the UAVs) with the
+/// +infinity (barrier) terms kept apart: a barrier's unit push goes to `barrier`, a finite force to
+/// `finite`.
+template <class S>
+struct ForceSum {
+  Vec3<S> finite = Vec3<S>::Zero();
+  Vec3<S> barrier = Vec3<S>::Zero();
+  bool any_barrier = false;
+
+  void add(const FieldForce<S>& f) noexcept {
+    if (f.barrier) {
+      any_barrier = true;
+      barrier += f.force;
+    } else {
+      finite += f.force;
+    }
+  }
+};
+
 /// Scales shared by all fields (Eq. 6-24) and applied identically to every algorithm. The defaults
 /// are the literal reading of the paper: lengths in metres, speeds in m/s.
 template <class S>
@@ -38,11 +57,12 @@ struct FieldScales {
 
 namespace detail {
 
-/// Caps |f| at `limit` (a field's output must stay bounded and finite).
+/// Caps |f| at `limit` (a field's output must stay bounded and finite). Forces well inside the
+/// cap (the usual case) take saturate_fast()'s one-comparison path.
 template <class S>
 inline FieldForce<S> bounded(const Vec3<S>& f, S limit) noexcept {
   FieldForce<S> out;
-  out.force = saturate(f, limit);
+  out.force = saturate_fast(f, limit);
   return out;
 }
 

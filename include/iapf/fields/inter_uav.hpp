@@ -9,6 +9,8 @@
 //   otherwise:             0 (literal), or a barrier below d_umin (see InnerRegion)
 #pragma once
 
+#include <cstddef>
+
 #include "iapf/fields/field_result.hpp"
 
 namespace iapf {
@@ -73,6 +75,41 @@ inline S inter_uav_potential(S d, S weight, S expected_distance, S gain,
   return S(0);
 }
 
+namespace detail {
+
+/// One pair's term of F_uij, Eq. (22), for d = ||x_i - x_j|| in [d_umin, d_umax] with the branch's
+/// gain (alpha of Eq. 23 above d_uij, beta below) given.
+template <class S>
+inline FieldForce<S> inter_uav_in_range(const Vec3<S>& diff, S d, S weight, S expected_distance,
+                                        S gain, const InterUavParams<S>& p,
+                                        const FieldScales<S>& scales) noexcept {
+  // e = diff / d is undefined below tiny_length: such a pair gets no force along e.
+  const bool has_direction = d > tiny_length<S>();
+  Vec3<S> f = Vec3<S>::Zero();
+  if (d > expected_distance) {
+    if (p.attraction == InterUavAttraction::literal)
+      f = (-weight * gain) * diff;  // -a alpha (x_i - x_j)
+    else if (has_direction)
+      f = (-weight * gain * (d - expected_distance) / d) * diff;  // -a alpha (d - d_uij) e
+  } else if (d < expected_distance && has_direction) {
+    const S inv_d = S(1) / d;
+    // a beta / d^2 (1/d - 1/d_uij) e
+    f = (weight * gain * inv_d * inv_d * (inv_d - S(1) / expected_distance) * inv_d) * diff;
+  }
+  return bounded(f, scales.force_limit);
+}
+
+/// The gain of Eq. (23) for the branch of Eq. 22 that d falls in: alpha = 1 + e^rho above d_uij,
+/// beta = 1 + e^-rho otherwise.
+template <class S>
+inline S inter_uav_gain(S d, S expected_distance, S exponent_cap) noexcept {
+  const S rho = inter_uav_rho(d, expected_distance);
+  return d > expected_distance ? inter_uav_attraction_gain(rho, exponent_cap)
+                               : inter_uav_repulsion_gain(rho, exponent_cap);
+}
+
+}  // namespace detail
+
 /// One pair's term of F_uij, Eq. (22)-(24): the force on UAV i from UAV j.
 template <class S>
 inline FieldForce<S> inter_uav_force(const Vec3<S>& xi, const Vec3<S>& xj, S weight,
@@ -85,19 +122,43 @@ inline FieldForce<S> inter_uav_force(const Vec3<S>& xi, const Vec3<S>& xj, S wei
     if (p.inner_region == InnerRegion::barrier) return detail::barrier(diff);
     return {};
   }
-  const S rho = inter_uav_rho(d, expected_distance);
-  const Vec3<S> e = detail::unit_or_zero(diff, d);
-  Vec3<S> f = Vec3<S>::Zero();
-  if (d > expected_distance) {
-    const S alpha = inter_uav_attraction_gain(rho, scales.exponent_cap);
-    f = p.attraction == InterUavAttraction::literal
-            ? Vec3<S>(-weight * alpha * diff)
-            : Vec3<S>(-weight * alpha * (d - expected_distance) * e);
-  } else if (d < expected_distance && d > detail::tiny_length<S>()) {
-    const S beta = inter_uav_repulsion_gain(rho, scales.exponent_cap);
-    f = weight * beta / (d * d) * (S(1) / d - S(1) / expected_distance) * e;
+  const S gain = detail::inter_uav_gain(d, expected_distance, scales.exponent_cap);
+  return detail::inter_uav_in_range(diff, d, weight, expected_distance, gain, p, scales);
+}
+
+/// Up to N UAV pairs (i, j) for inter_uav_forces(): x_i - x_j, a_ij and d_uij in arrays without
+/// initialisers (a control step fills `size` entries on the stack).
+template <class S, std::size_t N>
+struct PairBatch {
+  static constexpr std::size_t capacity = N;
+  std::size_t size = 0;
+  Vec3<S> diff[N];         ///< x_i - x_j [length unit]
+  S weight[N];             ///< a_ij of Eq. 21-22
+  S expected_distance[N];  ///< d_uij [length unit]
+
+  bool full() const noexcept { return size == N; }
+};
+
+/// Eq. (21)-(24) for every pair of a batch, added to `sum`: the same values as
+/// inter_uav_force(x_i, x_j, a_ij, d_uij, p, scales) for each pair, evaluated stage by stage
+/// (distances, gains, forces) so that the pairs' dependency chains (sqrt, exp, divisions) overlap.
+template <class S, std::size_t N>
+inline void inter_uav_forces(const PairBatch<S, N>& b, const InterUavParams<S>& p,
+                             const FieldScales<S>& scales, ForceSum<S>& sum) noexcept {
+  S d[N], gain[N];
+  const std::size_t n = b.size;
+  for (std::size_t i = 0; i < n; ++i) d[i] = b.diff[i].norm();
+  for (std::size_t i = 0; i < n; ++i)  // Eq. 23-24
+    gain[i] = detail::inter_uav_gain(d[i], b.expected_distance[i], scales.exponent_cap);
+  for (std::size_t i = 0; i < n; ++i) {  // Eq. 22
+    if (!(d[i] <= p.d_max)) continue;
+    if (d[i] < p.d_min) {
+      if (p.inner_region == InnerRegion::barrier) sum.add(detail::barrier(b.diff[i]));
+      continue;
+    }
+    sum.add(detail::inter_uav_in_range(b.diff[i], d[i], b.weight[i], b.expected_distance[i],
+                                       gain[i], p, scales));
   }
-  return detail::bounded(f, scales.force_limit);
 }
 
 }  // namespace iapf

@@ -11,6 +11,9 @@
 // surface point, grad d = n_o exactly, so Eq. 17 is the true gradient of Eq. 16 (tested).
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
+
 #include "iapf/fields/field_result.hpp"
 
 namespace iapf {
@@ -25,10 +28,75 @@ struct RepulsiveParams {
   bool use_obstacle_speed = true;
 };
 
+namespace detail {
+
+/// atan(z) for |z| <= 0.66: Cephes' z + z^3 P(z^2) / Q(z^2), a degree 4/5 minimax rational whose
+/// approximation error is below 2.6e-18 relative (S. L. Moshier, Cephes Math Library, atan.c).
+inline double atan_core(double z) noexcept {
+  const double w = z * z;
+  const double num = (((-8.750608600031904122785e-1 * w - 1.615753718733365076637e1) * w -
+                       7.500855792314704667340e1) *
+                          w -
+                      1.228866684490136173410e2) *
+                         w -
+                     6.485021904942025371773e1;
+  const double den = ((((w + 2.485846490142306297962e1) * w + 1.650270098316988542046e2) * w +
+                       4.328810604912902668951e2) *
+                          w +
+                      4.853903996359136964868e2) *
+                         w +
+                     1.945506571482613964425e2;
+  return z + z * (w * num / den);
+}
+
+/// atan2(y, x) for y >= 0, i.e. an angle in [0, pi], without the libm call: the octant reduction
+/// to atan(min/max) and Cephes' range reduction to |z| <= 0.66 (one division each), then
+/// atan_core(). Max deviation from std::atan2 (glibc 2.36) over a dense sweep of [0, pi], angles
+/// down to 1e-300 rad from 0, pi/2 and pi, and random (y, x) over 40 decades: 4.5e-16 rad, 2 ulp
+/// of the result (tests/test_fields.cpp, "atan2_upper"). y = x = 0, infinite and NaN arguments go
+/// to std::atan2 itself.
+inline double atan2_upper(double y, double x) noexcept {
+  constexpr double pi_hi = 3.141592653589793116e+00, pi_lo = 1.224646799147353207e-16;
+  constexpr double pio2_hi = 1.570796326794896558e+00, pio2_lo = 6.123233995736766036e-17;
+  constexpr double pio4_hi = 7.853981633974482790e-01, pio4_lo = 3.061616997868383018e-17;
+  const double ax = std::abs(x);
+  const double lo = std::min(ax, y);  // minsd / maxsd: no branch
+  const double hi = std::max(ax, y);
+  if (!(hi > 0.0 && hi <= std::numeric_limits<double>::max() && y >= 0.0)) return std::atan2(y, x);
+  // Selections are written as products with 0.0 / 1.0, which are exact.
+  // atan(lo / hi) = base + atan(z), z = lo / hi in [0, 0.66] or (lo - hi) / (lo + hi) in
+  // (-0.205, 0] with base pi/4.
+  const double reduce = static_cast<double>(lo > 0.66 * hi);
+  const double z = (lo - reduce * hi) / (hi + reduce * lo);
+  const double core = atan_core(z);
+  // theta = c + sign (base + core): (c, sign) = (0, +) for x >= y, (pi, -) for -x >= y,
+  // (pi/2, -) for 0 <= x < y, (pi/2, +) for -y < x < 0.
+  const double swap = static_cast<double>(ax < y);
+  const double negative = static_cast<double>(x < 0.0);
+  const double c_hi = swap * pio2_hi + (1.0 - swap) * negative * pi_hi;
+  const double c_lo = swap * pio2_lo + (1.0 - swap) * negative * pi_lo;
+  const double sign = 1.0 - 2.0 * std::abs(swap - negative);
+  return (c_hi + sign * (reduce * pio4_hi)) + (c_lo + sign * (reduce * pio4_lo + core));
+}
+
+/// The same for any scalar: float is evaluated in double and rounded (within 1 float ulp of
+/// std::atan2), other types use std::atan2.
+template <class S>
+inline S atan2_upper(S y, S x) noexcept {
+  if constexpr (std::is_same_v<S, float>) {
+    return static_cast<float>(atan2_upper(static_cast<double>(y), static_cast<double>(x)));
+  } else {
+    return std::atan2(y, x);
+  }
+}
+
+}  // namespace detail
+
 /// Planning angle theta_ui of Eq. (20): the angle at the UAV between the directions to the target
 /// and to the obstacle's geometric centre x_o. Evaluated as atan2(|a x b|, a . b), which equals the
-/// paper's arccos of the law of cosines but stays accurate near 0 and pi. Degenerate (UAV at the
-/// target or at x_o): 0, so that beta falls back to 1 + 0 = 1.
+/// paper's arccos of the law of cosines but stays accurate near 0 and pi; the atan2 is
+/// detail::atan2_upper (within 2 ulp of std::atan2, see there). Degenerate (UAV at the target or
+/// at x_o): 0, so that beta falls back to 1 + 0 = 1.
 template <class S>
 inline S planning_angle(const Vec3<S>& x, const Vec3<S>& target,
                         const Vec3<S>& obstacle_centre) noexcept {
@@ -36,7 +104,7 @@ inline S planning_angle(const Vec3<S>& x, const Vec3<S>& target,
   const Vec3<S> b = obstacle_centre - x;
   const S tiny = detail::tiny_length<S>();
   if (a.norm() <= tiny || b.norm() <= tiny) return S(0);
-  return std::atan2(a.cross(b).norm(), a.dot(b));
+  return detail::atan2_upper(a.cross(b).norm(), a.dot(b));
 }
 
 /// rho_uopi = ||x - x_op|| - d_omin, Eq. (19).
@@ -75,31 +143,146 @@ struct ObstacleView {
   S speed = S(0);                    ///< v_o of Eq. 18 [velocity unit]
 };
 
-/// F_uopi of Eq. (17) with the gain of Eq. (18)-(20). In [0, d_omin] the potential is +infinity
-/// and the result is a barrier along the outward normal.
+/// What Eq. 17 and 20 need from the UAV and its target alone: r = ||x - x_t|| does not depend on
+/// the obstacle, so a control step computes these once and shares them over o = 1..m.
 template <class S>
-inline FieldForce<S> repulsive_force(const Vec3<S>& x, const Vec3<S>& target,
-                                     const ObstacleView<S>& o, const RepulsiveParams<S>& p,
+struct RepulsiveTargetTerms {
+  Vec3<S> x = Vec3<S>::Zero();          ///< x_ui [length unit]
+  Vec3<S> to_target = Vec3<S>::Zero();  ///< x_t - x_ui: the first side of theta (Eq. 20)
+  bool at_target = true;                ///< ||x_t - x|| <= tiny_length: theta = 0 (degenerate)
+  S r_q = S(0);                         ///< r^q, the influence factor of Eq. 16-17
+  /// 0.5 q r^(q-1) n_t, n_t = (x - x_t) / r: Eq. 17's second term divided by beta k^2. Zero below
+  /// tiny_length, where n_t is undefined.
+  Vec3<S> target_pull = Vec3<S>::Zero();
+  S inv_d_max = S(0);  ///< 1 / d_omax [1 / length unit]
+};
+
+/// The obstacle-independent part of Eq. 17 and 20 at x with target x_t. q = 0.5 (the paper's
+/// value) takes a square root instead of std::pow; r^(q-1) is r^q / r.
+template <class S>
+inline RepulsiveTargetTerms<S> repulsive_target_terms(const Vec3<S>& x, const Vec3<S>& target,
+                                                      const RepulsiveParams<S>& p) noexcept {
+  RepulsiveTargetTerms<S> t;
+  t.x = x;
+  t.to_target = target - x;
+  const S r = t.to_target.norm();
+  const S tiny = detail::tiny_length<S>();
+  t.at_target = r <= tiny;
+  t.r_q = p.q == S(0.5) ? std::sqrt(r) : std::pow(r, p.q);
+  // r^(q-1) diverges at the target for q < 1; below tiny_length the target direction n_t is
+  // undefined and the second term is dropped (its direction is zero).
+  if (r > tiny) {
+    const S inv_r = S(1) / r;
+    t.target_pull = (S(0.5) * p.q * t.r_q * inv_r) * (-inv_r * t.to_target);
+  }
+  t.inv_d_max = S(1) / p.d_max;
+  return t;
+}
+
+/// Planning angle theta_ui of Eq. (20) from the target terms: the same value as
+/// planning_angle(x, target, obstacle_centre).
+template <class S>
+inline S planning_angle(const RepulsiveTargetTerms<S>& t, const Vec3<S>& obstacle_centre) noexcept {
+  const Vec3<S> b = obstacle_centre - t.x;
+  const S tiny = detail::tiny_length<S>();
+  if (t.at_target || b.squaredNorm() <= tiny * tiny) return S(0);
+  return detail::atan2_upper(t.to_target.cross(b).norm(), t.to_target.dot(b));
+}
+
+namespace detail {
+
+/// Eq. (17) inside (d_omin, d_omax] with the gain beta given:
+///   beta [ k r^q / d^2 n_o - 0.5 q k^2 r^(q-1) n_t ],  k = 1/d - 1/d_omax.
+template <class S>
+inline FieldForce<S> repulsive_in_region(const RepulsiveTargetTerms<S>& t, S d, const Vec3<S>& n_o,
+                                         S beta, const FieldScales<S>& scales) noexcept {
+  const S inv_d = S(1) / d;
+  const S k = inv_d - t.inv_d_max;
+  return bounded(Vec3<S>((beta * k) * ((t.r_q * inv_d * inv_d) * n_o - k * t.target_pull)),
+                 scales.force_limit);
+}
+
+}  // namespace detail
+
+/// F_uopi of Eq. (17) with the gain of Eq. (18)-(20), given the target terms and the unit vector
+/// n_o = grad ||x - x_op|| at fixed x_op. In [0, d_omin] the potential is +infinity and the result
+/// is a barrier along the outward normal.
+template <class S>
+inline FieldForce<S> repulsive_force(const RepulsiveTargetTerms<S>& t, const ObstacleView<S>& o,
+                                     const Vec3<S>& n_o, const RepulsiveParams<S>& p,
                                      const FieldScales<S>& scales) noexcept {
   const S d = o.distance;
   if (!(d <= p.d_max)) return {};  // also rejects NaN
   if (d <= p.d_min) return detail::barrier(o.normal);
-  const Vec3<S> to_target = x - target;
-  const S r = to_target.norm();
-  const S theta = planning_angle(x, target, o.centre);
+  const S theta = planning_angle(t, o.centre);
   const S beta = repulsive_gain(theta, o.speed, d, p, scales.exponent_cap);
-  const S k = S(1) / d - S(1) / p.d_max;
-  // r^(q-1) diverges at the target for q < 1; below tiny_length the target direction n_t is
-  // undefined and the second term is dropped (its direction is zero).
-  const S r_safe = r > detail::tiny_length<S>() ? r : detail::tiny_length<S>();
-  const Vec3<S> n_t = detail::unit_or_zero(to_target, r);
-  // grad ||x - x_op|| at fixed x_op: the surface normal for the closest point, the centre-line
-  // direction for the paper's literal intersection point.
-  Vec3<S> n_o = detail::unit_or_zero(Vec3<S>(x - o.surface_point));
+  return detail::repulsive_in_region(t, d, n_o, beta, scales);
+}
+
+/// Up to N obstacles as seen from the UAV, in arrays (what Eq. 16-20 need, as in ObstacleView),
+/// for repulsive_forces(). Plain arrays without initialisers: a control step fills `size` entries
+/// on the stack and pays nothing for the rest.
+template <class S, std::size_t N>
+struct ObstacleBatch {
+  static constexpr std::size_t capacity = N;
+  std::size_t size = 0;
+  S distance[N];        ///< signed ||x - x_op|| [length unit]
+  Vec3<S> normal[N];    ///< outward unit normal at x_op (the barrier direction)
+  Vec3<S> gradient[N];  ///< n_o = grad ||x - x_op|| at fixed x_op (Eq. 17)
+  Vec3<S> centre[N];    ///< geometric centre x_o of Eq. 20 [length unit]
+  S speed[N];           ///< v_o of Eq. 18 [velocity unit]
+
+  bool full() const noexcept { return size == N; }
+};
+
+/// Eq. (17)-(20) for every obstacle of a batch, added to `sum`: the same values as
+/// repulsive_force(t, view_i, n_o_i, p, scales) for each i, evaluated stage by stage (all planning
+/// angles, then all gains, then all forces). The obstacles are independent; short stages let the
+/// processor overlap their long dependency chains (sqrt, atan2, exp, divisions) instead of running
+/// one obstacle after the other.
+template <class S, std::size_t N>
+inline void repulsive_forces(const RepulsiveTargetTerms<S>& t, const ObstacleBatch<S, N>& b,
+                             const RepulsiveParams<S>& p, const FieldScales<S>& scales,
+                             ForceSum<S>& sum) noexcept {
+  S beta[N];
+  const std::size_t n = b.size;
+  for (std::size_t i = 0; i < n; ++i) beta[i] = planning_angle(t, b.centre[i]);  // Eq. 20
+  for (std::size_t i = 0; i < n; ++i)                                            // Eq. 18-19
+    beta[i] = repulsive_gain(beta[i], b.speed[i], b.distance[i], p, scales.exponent_cap);
+  for (std::size_t i = 0; i < n; ++i) {  // Eq. 17
+    const S d = b.distance[i];
+    if (!(d <= p.d_max)) continue;
+    if (d <= p.d_min) {
+      sum.add(detail::barrier(b.normal[i]));
+      continue;
+    }
+    sum.add(detail::repulsive_in_region(t, d, b.gradient[i], beta[i], scales));
+  }
+}
+
+/// The same, with n_o computed from x and x_op: grad ||x - x_op|| at fixed x_op is the surface
+/// normal for the closest point and the centre-line direction for the paper's literal intersection
+/// point. Falls back to the normal when x is within tiny_length of x_op.
+template <class S>
+inline FieldForce<S> repulsive_force(const RepulsiveTargetTerms<S>& t, const ObstacleView<S>& o,
+                                     const RepulsiveParams<S>& p,
+                                     const FieldScales<S>& scales) noexcept {
+  if (!(o.distance <= p.d_max) || o.distance <= p.d_min)
+    return repulsive_force(t, o, o.normal, p, scales);  // zero or barrier: n_o is not used
+  Vec3<S> n_o = detail::unit_or_zero(Vec3<S>(t.x - o.surface_point));
   if (n_o.isZero()) n_o = o.normal;
-  const Vec3<S> f = beta * (k * std::pow(r, p.q) / (d * d) * n_o -
-                            S(0.5) * p.q * k * k * std::pow(r_safe, p.q - S(1)) * n_t);
-  return detail::bounded(f, scales.force_limit);
+  return repulsive_force(t, o, n_o, p, scales);
+}
+
+/// F_uopi of Eq. (17) with the gain of Eq. (18)-(20) at UAV position x with target x_t. In
+/// [0, d_omin] the potential is +infinity and the result is a barrier along the outward normal.
+template <class S>
+inline FieldForce<S> repulsive_force(const Vec3<S>& x, const Vec3<S>& target,
+                                     const ObstacleView<S>& o, const RepulsiveParams<S>& p,
+                                     const FieldScales<S>& scales) noexcept {
+  if (!(o.distance <= p.d_max) || o.distance <= p.d_min)
+    return repulsive_force(RepulsiveTargetTerms<S>(), o, o.normal, p, scales);
+  return repulsive_force(repulsive_target_terms(x, target, p), o, p, scales);
 }
 
 }  // namespace iapf
