@@ -65,8 +65,9 @@ class Simulator {
     const std::size_t n = sc_.size(), m = sc_.obstacles.size();
     controllers_.reserve(n);
     std::size_t max_links = 0;
+    const SparseGraph<S> links = graph_links(sc_);  // built once: O(n + e) per-UAV link lists
     for (std::size_t k = 0; k < n; ++k) {
-      controllers_.emplace_back(sc_.controller, make_setup(sc_, k));
+      controllers_.emplace_back(sc_.controller, make_setup(sc_, links, k));
       const std::size_t l = controllers_.back().setup().links.size();
       max_links = l > max_links ? l : max_links;
     }
@@ -246,8 +247,10 @@ class Simulator {
   /// The controls of every UAV and, in the same pass, the per-body proximity queries.
   void compute_controls() noexcept {
     if (options_.broadphase)
-      broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()),
-                              S(0.5) * range_);  // a query of radius range_ spans <= 5^3 cells
+      // Columns as wide as the sensing range: a sensing query reads 3 x 3 columns. (Measured on
+      // 10 000 uniform UAVs with ~30 in range: 0.87 us per query at range, 1.3 us at range / 2,
+      // where the column overhead outweighs the fewer candidates.)
+      broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
     pool_->run(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned worker) {
       if (c < uav_chunks_) {
         Scratch& w = scratch_[worker];

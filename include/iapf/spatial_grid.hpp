@@ -147,9 +147,12 @@ class PointGrid {
         if (gx * gx + gy * gy > r2) continue;
         const std::size_t c = x * ny_ + y;
         const auto b = z_.begin() + start_[c], e = z_.begin() + start_[c + 1];
-        // Columns hold tens of points: a linear scan beats a binary search's mispredictions.
+        // Short columns: a linear scan beats a binary search's mispredictions; long ones: not.
         auto it = b;
-        while (it != e && *it < z_lo) ++it;
+        if (e - b > 24)
+          it = std::lower_bound(b, e, z_lo);
+        else
+          while (it != e && *it < z_lo) ++it;
         for (; it != e && *it <= z_hi; ++it) {
           const std::size_t s = static_cast<std::size_t>(it - z_.begin());
           visit(static_cast<std::size_t>(index_[s]), points_[s]);
