@@ -34,14 +34,12 @@ struct Box3 {
     return (lo.array() <= b.lo.array()).all() && (b.hi.array() <= hi.array()).all();
   }
   /// Squared Euclidean distance from p to the box (0 inside). A lower bound of the distance from p
-  /// to anything the box bounds.
+  /// to anything the box bounds. NaN for a NaN p (which is then culled by every query).
   S squared_distance(const Vec3<S>& p) const noexcept {
-    S s = S(0);
-    for (int k = 0; k < 3; ++k) {
-      const S e = p[k] < lo[k] ? lo[k] - p[k] : (p[k] > hi[k] ? p[k] - hi[k] : S(0));
-      s += e * e;
-    }
-    return s;
+    // Branch-free (max instructions): the comparisons of a broadphase query are unpredictable,
+    // and mispredicted branches made this ~5x slower. At most one of the two terms is non-zero.
+    const Vec3<S> e = (lo - p).cwiseMax(S(0)) + (p - hi).cwiseMax(S(0));
+    return e.squaredNorm();
   }
   /// Largest |coordinate| of the box: the scale of its rounding errors.
   S magnitude() const noexcept { return lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff(); }

@@ -1,7 +1,7 @@
 // Broadphase and neighbour search of the simulator: which obstacles can act on a UAV (within
 // d_omax of its surface, Eq. 16), which UAVs it senses (N_bar_i(t) of Eq. 27), and the exact
 // nearest-body queries behind the run metrics. UAVs live in a hashed grid rebuilt every step
-// (spatial_grid.hpp); obstacles in two bounding-volume trees (box_tree.hpp): the static ones built
+// (spatial_grid.hpp); obstacles in two column grids of boxes (box_grid.hpp): the static ones built
 // once, the moving ones rebuilt every step from their current boxes.
 //
 // Culling is conservative: a body is dropped only when a lower bound of its distance (box
@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "iapf/box_tree.hpp"
+#include "iapf/box_grid.hpp"
 #include "iapf/obstacles.hpp"
 #include "iapf/proximity.hpp"
 #include "iapf/spatial_grid.hpp"
@@ -28,24 +28,31 @@ template <class S>
 class Broadphase {
  public:
   /// n UAVs, m obstacles, `moving[o]` true for the obstacles that move. Builds the static tree.
-  void reset(std::size_t n, Span<const Obstacle<S>> obstacles, const std::vector<char>& moving) {
+  /// `obstacle_cell` [m]: column side of the obstacle grids, about twice the usual query radius.
+  void reset(std::size_t n, Span<const Obstacle<S>> obstacles, const std::vector<char>& moving,
+             S obstacle_cell = S(40)) {
+    cell_ = obstacle_cell;
     grid_.reserve(n);
     moving_ = moving;
     any_moving_ = std::find(moving.begin(), moving.end(), char(1)) != moving.end();
-    static_tree_.reserve(obstacles.size());
-    moving_tree_.reserve(obstacles.size());
-    static_tree_.build(obstacles.size(), [&](std::size_t o) {
-      return moving_[o] ? Box3<S>() : bounding_box(obstacles[o]);
-    });
+    const std::size_t m = obstacles.size();
+    const std::size_t moving_count =
+        static_cast<std::size_t>(std::count(moving.begin(), moving.end(), char(1)));
+    static_tree_.reserve(m);
+    // Moving boxes are re-listed every step: room for the most columns each can ever cover.
+    moving_tree_.reserve(m, BoxGrid<S>::kMaxColumns * moving_count + 16);
+    static_tree_.build(
+        m, [&](std::size_t o) { return moving_[o] ? Box3<S>() : bounding_box(obstacles[o]); },
+        cell_);
     update_obstacles(obstacles);
   }
 
   /// Rebuilds the moving obstacles' tree from their current positions.
   void update_obstacles(Span<const Obstacle<S>> obstacles) {
     if (!any_moving_) return;
-    moving_tree_.build(obstacles.size(), [&](std::size_t o) {
-      return moving_[o] ? bounding_box(obstacles[o]) : Box3<S>();
-    });
+    moving_tree_.build(
+        obstacles.size(),
+        [&](std::size_t o) { return moving_[o] ? bounding_box(obstacles[o]) : Box3<S>(); }, cell_);
   }
 
   /// Rebuilds the UAV grid from the current positions, cells of side `cell` [m].
@@ -160,6 +167,8 @@ class Broadphase {
   }
 
   const PointGrid<S>& grid() const noexcept { return grid_; }
+  /// Every UAV index once, in the grid's spatial order (see PointGrid::order()).
+  const std::vector<std::uint32_t>& uav_order() const noexcept { return grid_.order(); }
 
  private:
   S initial_radius(S at_least) const noexcept {
@@ -180,7 +189,8 @@ class Broadphase {
   }
 
   PointGrid<S> grid_;
-  BoxTree<S> static_tree_, moving_tree_;
+  BoxGrid<S> static_tree_, moving_tree_;
+  S cell_ = S(40);
   std::vector<char> moving_;
   bool any_moving_ = false;
 };

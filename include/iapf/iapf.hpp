@@ -2,6 +2,7 @@
 #pragma once
 
 #include "iapf/box.hpp"
+#include "iapf/box_grid.hpp"
 #include "iapf/box_tree.hpp"
 #include "iapf/broadphase.hpp"
 #include "iapf/consensus.hpp"

@@ -11,6 +11,7 @@
 // order as with all-pairs scanning on one thread (SimulatorOptions; tested).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -256,7 +257,15 @@ class Simulator {
         Scratch& w = scratch_[worker];
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
         close_chunks_[c].clear();
-        for (std::size_t i = c * kUavChunk; i < end; ++i) outputs_[i] = control(i, w, c);
+        // With the broadphase, UAVs in the grid's spatial order: neighbouring UAVs read the same
+        // grid columns and obstacles, so memory stays in cache (measured: the random order of
+        // UAV ids made obstacle queries cache-miss bound). Each UAV's result is the same in any
+        // order; the close-pair lists are sorted after merging.
+        const std::uint32_t* order = options_.broadphase ? broadphase_.uav_order().data() : nullptr;
+        for (std::size_t k = c * kUavChunk; k < end; ++k) {
+          const std::size_t i = order ? order[k] : k;
+          outputs_[i] = control(i, w, c);
+        }
       } else if (options_.broadphase) {
         const std::size_t b = c - uav_chunks_;
         const std::size_t end = chunk_end(b, kObstacleChunk, obstacles_.size());
@@ -328,6 +337,7 @@ class Simulator {
       proximity_.close_pairs.clear();
       for (const auto& c : close_chunks_)
         proximity_.close_pairs.insert(proximity_.close_pairs.end(), c.begin(), c.end());
+      std::sort(proximity_.close_pairs.begin(), proximity_.close_pairs.end());  // UAV order
       proximity_.inside_pairs.clear();
       for (const auto& c : inside_chunks_)
         proximity_.inside_pairs.insert(proximity_.inside_pairs.end(), c.begin(), c.end());

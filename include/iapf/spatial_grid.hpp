@@ -4,9 +4,9 @@
 // The horizontal plane is cut into square columns of side `cell` over the points' bounding box
 // (a dense array: at most ~4 n columns, coarser when the points are spread thin); within a
 // column the points are sorted by z. A query visits the columns that reach the query region and,
-// in each, only the run of points inside the region's z range (two binary searches). Measured on
-// 10 000 uniform points and a radius-100 m query in 50 m columns, this is about 6x faster than a
-// hashed 3D grid with the same cells, whose cost was the ~125 cell lookups per query.
+// in each, only the run of points inside the region's z range. Measured on 10 000 uniform points
+// with ~30 within a radius-100 m query: 0.87 us per query with 100 m columns, against 2.4 us for
+// a hashed 3D grid of 50 m cells, whose cost was its ~125 cell lookups per query.
 // Non-finite points are not stored (they are at no finite distance from anything).
 #pragma once
 
@@ -32,6 +32,7 @@ class PointGrid {
     points_.reserve(n);
     z_.reserve(n);
     index_.reserve(n);
+    order_.reserve(n);
     column_.reserve(n);
   }
 
@@ -100,7 +101,15 @@ class PointGrid {
       points_[s] = position(index_[s]);
       z_[s] = points_[s].z();
     }
+    order_.assign(index_.begin(), index_.end());
+    for (std::size_t i = 0; i < n; ++i)
+      if (column_[i] == kNone) order_.push_back(static_cast<std::uint32_t>(i));
   }
+
+  /// Every point index 0 .. n - 1 once, in storage order (column by column, z within a column),
+  /// the non-finite ones last: visiting points in this order keeps neighbouring queries on
+  /// neighbouring memory.
+  const std::vector<std::uint32_t>& order() const noexcept { return order_; }
 
   /// Calls visit(index, position) once for every stored point inside `box` (possibly also for a
   /// few just outside it: callers test the exact distance).
@@ -189,7 +198,7 @@ class PointGrid {
   std::vector<std::uint32_t> start_;  ///< per column: first entry; size columns + 1
   std::vector<Vec3<S>> points_;       ///< positions in (column, z, index) order
   std::vector<S> z_;                  ///< their z, contiguous for the binary searches
-  std::vector<std::uint32_t> index_;
+  std::vector<std::uint32_t> index_, order_;
   std::vector<std::uint32_t> column_;  ///< per input point (build scratch)
   std::size_t stored_ = 0, capacity_ = 0, max_columns_ = 16, nx_ = 1, ny_ = 1;
   Box3<S> bounds_;
