@@ -6,9 +6,10 @@
 #   scripts/bench.sh --smoke    every benchmark once, very briefly (--benchmark_min_time=0.01),
 #                               and 2 iapf_sim runs: proves they all work, timings meaningless
 #
-# Installs libbenchmark-dev (and the build dependencies, scripts/install-deps.sh) when missing,
-# with sudo when not root; configures build-bench/ (Release, -DIAPF_BUILD_BENCH=ON, no tests),
-# builds iapf_bench and iapf_sim. Raw Google Benchmark JSON: build-bench/bench.json.
+# Installs the build dependencies incl. libbenchmark-dev (scripts/install-deps.sh) when missing;
+# configures build-bench/ (Release, -DIAPF_BUILD_BENCH=ON, no tests), builds iapf_bench and
+# iapf_sim. Raw Google Benchmark JSON: build-bench/bench.json; scaling plot
+# (bench/plot_scaling.py): build-bench/scaling.png.
 # Extra arguments after the mode go to iapf_bench, e.g. --benchmark_filter=controller.
 set -euo pipefail
 
@@ -19,19 +20,12 @@ if [[ "${1:-}" == "--smoke" ]]; then
   mode=smoke
   shift
 elif [[ "${1:-}" == "-h" || "${1:-}" == "--help" ]]; then
-  sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
   exit 0
 fi
 
 # --- dependencies ---------------------------------------------------------------------------
-bash "$root/scripts/install-deps.sh" >&2
-if [[ "${IAPF_SKIP_DEPS:-0}" != 1 ]] &&
-   ! dpkg -s libbenchmark-dev 2>/dev/null | grep -q '^Status: install ok installed'; then
-  if [[ $(id -u) -eq 0 ]]; then sudo=(); else sudo=(sudo); fi
-  echo "bench: installing libbenchmark-dev" >&2
-  "${sudo[@]}" apt-get update >&2
-  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y libbenchmark-dev >&2
-fi
+bash "$root/scripts/install-deps.sh" >&2  # libbenchmark-dev is one of them
 
 # --- build ------------------------------------------------------------------------------------
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DIAPF_BUILD_BENCH=ON \
@@ -58,6 +52,12 @@ else
 fi
 "$build/bench/iapf_bench" "${gb[@]}" --benchmark_out="$json" --benchmark_out_format=json "$@" >&2
 python3 "$root/bench/bench_report.py" gbench "$json"
+# The scaling plot (docs/performance.md) needs matplotlib: the tools' venv, when it can be made.
+if vpy="$(bash "$root/scripts/setup-python.sh" 2>/dev/null | tail -n1)" && [[ -x "$vpy" ]]; then
+  "$vpy" "$root/bench/plot_scaling.py" "$json" "$build/scaling.png" >&2 || true
+else
+  echo "bench: no Python venv with matplotlib (scripts/setup-python.sh): scaling plot skipped" >&2
+fi
 
 status=0
 if [[ $have_sim == 1 ]]; then

@@ -11,6 +11,7 @@ packages=(
   libccd-dev
   libyaml-cpp-dev
   catch2
+  libbenchmark-dev
   python3-venv
 )
 

@@ -32,7 +32,8 @@ if [[ "$sanitize" == 1 ]]; then
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else
   build_dir=build
-  cfg=(-DCMAKE_BUILD_TYPE=Release -DIAPF_SANITIZE=OFF)
+  # The benchmarks too: ctest runs them once, briefly (bench.smoke), so they cannot rot.
+  cfg=(-DCMAKE_BUILD_TYPE=Release -DIAPF_SANITIZE=OFF -DIAPF_BUILD_BENCH=ON)
 fi
 
 cmake -S . -B "$build_dir" "${cfg[@]}" -DIAPF_BUILD_TESTS=ON -DIAPF_BUILD_CLI=ON "${extra[@]}"
