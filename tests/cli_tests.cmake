@@ -21,6 +21,8 @@
 #   cli.pairs.*                                  --pairs linked / none / all select pairs.csv rows
 #   cli.swarm_300                                a generated 300-UAV scenario end to end in seconds;
 #                                                pairs.csv (--pairs auto) holds only graph edges
+#   cli.run.two_uavs_edges, cli.graph_edges.*    graph.edges (the sparse graph): runs, and writes the
+#                                                same bytes as the same graph as graph.adjacency
 
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND)
@@ -158,6 +160,21 @@ iapf_cli_test(cli.pairs.all run $<TARGET_FILE:iapf_sim>
               "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/pairs_all"
               --uavs 4 --interval 0.5 --static 8 --moving 1 -- --pairs all --duration 30)
 iapf_cli_test(cli.swarm_300 swarm $<TARGET_FILE:iapf_sim> "${_cli_out}/swarm" 300)
+# graph.edges, the sparse form of the graph: a valid scenario file runs and passes --check, and
+# writes the same bytes as the same scenario with graph.adjacency (every step recorded, every
+# pair); the diamond with its graph replaced by edges from the command line, the same.
+set(_cli_edges "${_cli_dir}/scenarios/two_uavs_edges.yaml")
+iapf_cli_test(cli.run.two_uavs_edges run $<TARGET_FILE:iapf_sim> "${_cli_edges}"
+              "${_cli_out}/two_uavs_edges" --uavs 2 --interval 0.5 --static 1
+              --stdout "stopped: all UAVs arrived" --stdout "check           passed"
+              -- --check)
+iapf_cli_test(cli.graph_edges.two_uavs same $<TARGET_FILE:iapf_sim> "${_cli_out}/edges_two"
+              "${_cli_two}" "${_cli_edges}" -- --quiet --record-interval 0 --pairs all)
+iapf_cli_test(cli.graph_edges.diamond same $<TARGET_FILE:iapf_sim> "${_cli_out}/edges_diamond"
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml"
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" -- --quiet --duration 60
+              --pairs linked
+              --b --set "graph={undirected: true, edges: [[1, 2, 2], [1, 3, 2], [2, 4, 2], [3, 4, 2]]}")
 
 iapf_cli_test(cli.unwritable_out unwritable $<TARGET_FILE:iapf_sim> "${_cli_two}"
               "${_cli_out}/unwritable")

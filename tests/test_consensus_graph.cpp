@@ -142,3 +142,98 @@ TEST_CASE(
   CHECK(worst_rise < 1e-6 * v_prev + 1e-9);
   CHECK(spread() < 1e-3 * spread0);
 }
+
+namespace {
+
+/// Assumption 3 by brute force: a search from every candidate root (O(n^3) on the matrix).
+long brute_force_root(const MatrixX<double>& a) {
+  const auto n = static_cast<std::size_t>(a.rows());
+  for (std::size_t root = 0; root < n; ++root) {
+    std::vector<char> seen(n, 0);
+    std::vector<std::size_t> stack{root};
+    seen[root] = 1;
+    std::size_t count = 1;
+    while (!stack.empty()) {
+      const std::size_t j = stack.back();
+      stack.pop_back();
+      for (std::size_t i = 0; i < n; ++i)
+        if (!seen[i] && a(Eigen::Index(i), Eigen::Index(j)) > 0) {
+          seen[i] = 1;
+          ++count;
+          stack.push_back(i);
+        }
+    }
+    if (count == n) return static_cast<long>(root);
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("SparseGraph holds the rows of A in ascending j and finds the same spanning-tree root",
+          "[graph]") {
+  std::mt19937 rng(7);
+  int with_tree = 0, without = 0, late_root = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const auto n = static_cast<Eigen::Index>(1 + trial % 23);
+    const bool undirected = trial % 4 == 0;
+    // Sparse random graphs near the threshold, so that both answers are common.
+    const double p = (0.6 + 0.2 * (trial % 5)) / double(n);
+    std::uniform_real_distribution<double> u(0, 1);
+    MatrixX<double> a = MatrixX<double>::Zero(n, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (i != j && u(rng) < p) {
+          a(i, j) = 1 + double((i * 7 + j) % 5);
+          if (undirected) a(j, i) = a(i, j);
+        }
+    if (trial % 7 == 3 && n > 2) a(1, 1) = 3;  // the diagonal is no link
+    const SparseGraph<double> g = SparseGraph<double>::from_dense(a);
+    REQUIRE(g.size() == std::size_t(n));
+    std::size_t entries = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const auto row = g.links(i);
+      for (std::size_t k = 0; k < row.size(); ++k) {
+        REQUIRE(row[k].j != i);
+        REQUIRE(a(Eigen::Index(i), Eigen::Index(row[k].j)) == row[k].weight);
+        if (k > 0) REQUIRE(row[k].j > row[k - 1].j);
+        ++entries;
+      }
+      for (std::size_t j = 0; j < g.size(); ++j) {
+        const double w = i == j ? 0.0 : a(Eigen::Index(i), Eigen::Index(j));
+        REQUIRE(g.weight(i, j) == w);
+        REQUIRE(g.linked(i, j) == (i != j && (w > 0 || a(Eigen::Index(j), Eigen::Index(i)) > 0)));
+      }
+    }
+    REQUIRE(entries == g.entry_count());
+    const long want = brute_force_root(a);
+    INFO("trial " << trial << ", n " << n);
+    CHECK(g.spanning_tree_root() == want);
+    CHECK(CommunicationGraph<double>(a).spanning_tree_root() == want);
+    if (undirected) CHECK(g.has_spanning_tree(true) == (want >= 0));
+    bool symmetric = true;
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) symmetric = symmetric && (i == j || a(i, j) == a(j, i));
+    CHECK(g.is_symmetric() == symmetric);
+    (want >= 0 ? with_tree : without) += 1;
+    late_root += want > 0 ? 1 : 0;
+  }
+  CHECK(with_tree > 50);
+  CHECK(without > 50);
+  CHECK(late_root > 10);  // roots other than UAV 0 were found as well
+}
+
+TEST_CASE("SparseGraph finds a spanning tree of a 100 000-UAV directed ring in linear time",
+          "[graph]") {
+  const std::size_t n = 100000;
+  std::vector<SparseEntry<double>> e;
+  for (std::size_t i = 0; i + 1 < n; ++i) e.push_back({i + 1, i, 1.0, 1.0});  // i -> i + 1
+  SparseGraph<double> chain(n, e);
+  CHECK(chain.spanning_tree_root() == 0);  // quadratic root search would take minutes
+  e.push_back({0, n - 1, 1.0, 1.0});       // closed: every UAV is a root, the smallest is 0
+  CHECK(SparseGraph<double>(n, e).spanning_tree_root() == 0);
+  e.erase(e.begin() + 500);  // 500 -> 501 cut: the chain from 501 round to 500 remains
+  CHECK(SparseGraph<double>(n, e).spanning_tree_root() == 501);
+  e.erase(e.begin() + 7000);  // a second cut: no root
+  CHECK(SparseGraph<double>(n, e).spanning_tree_root() == -1);
+}

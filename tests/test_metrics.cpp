@@ -421,6 +421,13 @@ TEST_CASE(
                        Span<const Vec3<double>>(ev), sc.adjacency, dij, os, sc.controller);
     CHECK(v1.total() == v2.total());
     CHECK(v1.kinetic == Approx(v2.kinetic));
+    // The link-list form of lyapunov_terms gives the same bits as the dense one.
+    const LyapunovTerms<double> v3 =
+        lyapunov_terms(xs, Span<const Vec3<double>>(targets), Span<const Vec3<double>>(offsets),
+                       Span<const Vec3<double>>(ev), graph_links(sc), os, sc.controller);
+    CHECK(v3.consensus == v2.consensus);
+    CHECK(v3.inter_uav == v2.inter_uav);
+    CHECK(v3.total() == v2.total());
   }
 }
 

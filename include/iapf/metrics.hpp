@@ -166,11 +166,14 @@ struct LyapunovTerms {
   S total() const noexcept { return kinetic + consensus + repulsive + inter_uav; }
 };
 
-template <class S>
+namespace detail {
+
+/// lyapunov_terms() over any graph form: `for_links(i, f)` calls f(j, a_ij, d_uij) for every
+/// j != i with a_ij > 0, in ascending j.
+template <class S, class ForLinks>
 LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
                                 Span<const Vec3<S>> offsets, Span<const Vec3<S>> expected_velocity,
-                                const MatrixX<S>& adjacency, const MatrixX<S>& expected_distance,
-                                Span<const Obstacle<S>> obstacles,
+                                ForLinks&& for_links, Span<const Obstacle<S>> obstacles,
                                 const ControllerParams<S>& p) noexcept {
   LyapunovTerms<S> v;
   const std::size_t n = states.size();
@@ -196,19 +199,57 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
           repulsive_gain(theta, o.speed() / p.scales.velocity_unit, d, rep, p.scales.exponent_cap);
       v.repulsive += g3 * repulsive_potential(d, (xs - ts).norm(), beta, rep);
     }
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || !(adjacency(i, j) > S(0))) continue;
+    for_links(i, [&](std::size_t j, S a_ij, S d_ij) {
       const Vec3<S> xh_ij = (states[i].position - offsets[i]) - (states[j].position - offsets[j]);
-      v.consensus += S(0.25) * p.gains.gamma1 * adjacency(i, j) * xh_ij.squaredNorm();
+      v.consensus += S(0.25) * p.gains.gamma1 * a_ij * xh_ij.squaredNorm();
       const S d = (states[i].position - states[j].position).norm() / l;
-      const S dij = expected_distance(i, j) / l;
+      const S dij = d_ij / l;
       const S rho = inter_uav_rho(d, dij);
       const S gain = d > dij ? inter_uav_attraction_gain(rho, p.scales.exponent_cap)
                              : inter_uav_repulsion_gain(rho, p.scales.exponent_cap);
-      v.inter_uav += S(0.5) * g3 * inter_uav_potential(d, adjacency(i, j), dij, gain, iu);
-    }
+      v.inter_uav += S(0.5) * g3 * inter_uav_potential(d, a_ij, dij, gain, iu);
+    });
   }
   return v;
+}
+
+}  // namespace detail
+
+/// With the dense graph: adjacency a_ij and expected_distance d_uij, n x n.
+template <class S>
+LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
+                                Span<const Vec3<S>> offsets, Span<const Vec3<S>> expected_velocity,
+                                const MatrixX<S>& adjacency, const MatrixX<S>& expected_distance,
+                                Span<const Obstacle<S>> obstacles,
+                                const ControllerParams<S>& p) noexcept {
+  const std::size_t n = states.size();
+  return detail::lyapunov_terms(
+      states, targets, offsets, expected_velocity,
+      [&](std::size_t i, const auto& f) {
+        for (std::size_t j = 0; j < n; ++j) {
+          const auto ii = static_cast<Eigen::Index>(i), jj = static_cast<Eigen::Index>(j);
+          if (j == i || !(adjacency(ii, jj) > S(0))) continue;
+          f(j, adjacency(ii, jj), expected_distance(ii, jj));
+        }
+      },
+      obstacles, p);
+}
+
+/// With the graph as link lists (graph_links()): O(n m + e) instead of O(n m + n^2).
+template <class S>
+LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
+                                Span<const Vec3<S>> offsets, Span<const Vec3<S>> expected_velocity,
+                                const SparseGraph<S>& graph, Span<const Obstacle<S>> obstacles,
+                                const ControllerParams<S>& p) noexcept {
+  const std::size_t n = states.size();
+  return detail::lyapunov_terms(
+      states, targets, offsets, expected_velocity,
+      [&](std::size_t i, const auto& f) {
+        if (i >= graph.size()) return;
+        for (const auto& l : graph.links(i))
+          if (l.j < n) f(l.j, l.weight, l.expected_distance);
+      },
+      obstacles, p);
 }
 
 namespace detail {
@@ -271,8 +312,8 @@ struct InstantMetrics {
 /// Streaming metrics of a run (docs/metrics.md). Construct from the scenario (this allocates,
 /// once), then call observe() at every simulated time in increasing order: each call allocates
 /// nothing (unless more than n pairs are simultaneously closer than the safety distance, or inside
-/// an obstacle) and keeps O(n + m + edges) state besides the graph's two dense n x n matrices
-/// (for lyapunov()), whatever the length of the run. The queries are valid after any number of
+/// an obstacle) and keeps O(n + m + edges) state (the graph as link lists, graph_links()),
+/// whatever the length of the run. The queries are valid after any number of
 /// observations and refer to the run so far, as if it ended at the last observed time.
 ///
 /// Every metric is defined from the states alone (positions, velocities, the scenario's offsets,
@@ -298,20 +339,11 @@ class FormationMetrics {
       expected_velocity_[k] = sc.uavs[k].expected_velocity;
       targets_[k] = sc.uavs[k].target;
     }
-    const auto ni = static_cast<Eigen::Index>(n_);
-    adjacency_ = MatrixX<S>::Zero(ni, ni);
-    expected_distance_ = MatrixX<S>::Zero(ni, ni);
-    const bool square = sc.adjacency.rows() == ni && sc.adjacency.cols() == ni;
-    if (square) adjacency_ = sc.adjacency;
-    for (std::size_t i = 0; i < n_; ++i)
-      for (std::size_t j = 0; j < n_; ++j)
-        if (i != j && adjacency_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > S(0))
-          expected_distance_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-              sc.expected_distance_between(i, j);
-    for (std::size_t i = 0; i < n_; ++i)
-      for (std::size_t j = i + 1; j < n_; ++j)
-        if (linked(i, j))
-          edges_.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+    graph_ = graph_links(sc);
+    const auto pairs = graph_.undirected_edges();
+    edges_.reserve(pairs.size());
+    for (const auto& [i, j] : pairs)
+      edges_.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
     close_before_.reserve(n_);
     inside_before_.reserve(n_);
     scan_.reserve(n_, m_);
@@ -363,7 +395,7 @@ class FormationMetrics {
     return lyapunov_terms(states, Span<const Vec3<S>>(targets_.data(), targets_.size()),
                           Span<const Vec3<S>>(offsets_.data(), offsets_.size()),
                           Span<const Vec3<S>>(expected_velocity_.data(), expected_velocity_.size()),
-                          adjacency_, expected_distance_, obstacles, controller_);
+                          graph_, obstacles, controller_);
   }
 
   /// The graph edges (a, b), 0-based, a < b, with a_ab > 0 or a_ba > 0, sorted
@@ -371,10 +403,9 @@ class FormationMetrics {
   const std::vector<IndexPair>& edges() const noexcept { return edges_; }
 
   /// a_ab > 0 or a_ba > 0 (0-based ids).
-  bool linked(std::size_t a, std::size_t b) const noexcept {
-    const auto ia = static_cast<Eigen::Index>(a), ib = static_cast<Eigen::Index>(b);
-    return adjacency_(ia, ib) > S(0) || adjacency_(ib, ia) > S(0);
-  }
+  bool linked(std::size_t a, std::size_t b) const noexcept { return graph_.linked(a, b); }
+  /// The graph as link lists (graph_links() of the scenario).
+  const SparseGraph<S>& graph() const noexcept { return graph_; }
 
   // ---- streaming ----------------------------------------------------------------------------
 
@@ -542,7 +573,7 @@ class FormationMetrics {
   ControllerParams<S> controller_;
   S encounter_distance_ = S(0), arrival_tolerance_ = S(1), safety_distance_ = S(0);
   std::vector<Vec3<S>> offsets_, expected_velocity_, targets_;
-  MatrixX<S> adjacency_, expected_distance_;
+  SparseGraph<S> graph_;          ///< a_ij > 0 with d_uij, per UAV (O(n + e))
   std::vector<IndexPair> edges_;  ///< graph edges i < j (a_ij > 0 or a_ji > 0), sorted
 
   // State.

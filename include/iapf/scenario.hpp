@@ -3,14 +3,18 @@
 // once, naming each problem by the key path it would have in a scenario file.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "iapf/box_tree.hpp"
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
 #include "iapf/graph.hpp"
 #include "iapf/obstacles.hpp"
+#include "iapf/spatial_grid.hpp"
 #include "iapf/validation.hpp"
 
 namespace iapf {
@@ -51,14 +55,33 @@ struct MetricParams {
   std::optional<S> encounter_distance;
 };
 
+/// One link of the sparse graph form (Scenario::edges): a_ij = weight, i.e. UAV i receives from
+/// UAV j (the entry adjacency(i, j) of the dense form). Indices are 0-based (UAV k has id k + 1;
+/// the YAML form graph.edges uses the 1-based ids). With Scenario::undirected the edge also sets
+/// a_ji = weight, and each undirected link is listed once (j-i after i-j is a duplicate).
+template <class S>
+struct GraphEdge {
+  std::size_t i = 0;  ///< receiver (0-based)
+  std::size_t j = 0;  ///< sender (0-based)
+  S weight = S(1);    ///< a_ij > 0 (finite)
+  /// d_uij [m] (and d_uji when undirected). Empty: ||x'_i - x'_j|| from the formation offsets.
+  std::optional<S> expected_distance;
+};
+
 template <class S>
 struct Scenario {
   std::string name = "scenario";
   std::vector<UavSpec<S>> uavs;  ///< UAV k has id k + 1, as in the paper
-  MatrixX<S> adjacency;          ///< A = [a_ij] (Eq. 42), n x n
-  bool undirected = true;        ///< §2.3: a weighted undirected graph; checked when true
-  /// d_uij for each linked pair [m], n x n. Empty: ||x'_i - x'_j|| from the formation offsets,
-  /// which gives §5.1's 40 m and 40 sqrt(3) m for the diamond.
+  /// The graph, in one of two forms: `adjacency`, the dense A = [a_ij] (Eq. 42), n x n; or
+  /// `edges`, only the links a_ij > 0 (O(n + e) memory, for large swarms), with `adjacency` left
+  /// empty (0 x 0). Giving both is an error. Everything downstream works from graph_links(),
+  /// which gives the same per-UAV link lists for the same graph in either form.
+  MatrixX<S> adjacency;
+  std::vector<GraphEdge<S>> edges;  ///< the sparse form (see GraphEdge)
+  bool undirected = true;           ///< §2.3: a weighted undirected graph; checked when true
+  /// d_uij for each linked pair [m], n x n, with the dense form only. Empty: ||x'_i - x'_j|| from
+  /// the formation offsets, which gives §5.1's 40 m and 40 sqrt(3) m for the diamond. (The sparse
+  /// form gives d_uij per edge: GraphEdge::expected_distance.)
   MatrixX<S> expected_distance;
   std::vector<ObstacleTrack<S>> obstacles;
   ControllerParams<S> controller;
@@ -75,21 +98,83 @@ struct Scenario {
   MetricParams<S> metrics;
 
   std::size_t size() const noexcept { return uavs.size(); }
+  /// True when the graph is given as `edges` (and `adjacency` is empty).
+  bool uses_edges() const noexcept { return adjacency.size() == 0 && !edges.empty(); }
   S effective_sensing_range() const noexcept {
     return sensing_range > S(0) ? sensing_range : controller.inter_uav.d_max;
   }
   S effective_encounter_distance() const noexcept {
     return metrics.encounter_distance ? *metrics.encounter_distance : controller.repulsive.d_max;
   }
+  /// d_uij of the linked pair (i, j) (0-based). With `edges`, this scans them (O(e)): for every
+  /// UAV use graph_links().
   S expected_distance_between(std::size_t i, std::size_t j) const {
-    if (expected_distance.size() > 0) return expected_distance(i, j);
+    if (uses_edges()) {
+      for (const GraphEdge<S>& e : edges)
+        if (e.expected_distance && ((e.i == i && e.j == j) || (undirected && e.i == j && e.j == i)))
+          return *e.expected_distance;
+    } else if (expected_distance.size() > 0) {
+      return expected_distance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    }
     return (uavs[i].formation_offset - uavs[j].formation_offset).norm();
   }
 };
 
-/// The per-UAV configuration that scenario gives UAV k (id k + 1): its row of A as links.
+/// The scenario's graph as per-UAV link lists (row i: the j with a_ij > 0, ascending, with a_ij and
+/// d_uij), from either form: O(n + e log e) from `edges`, O(n^2) from `adjacency`. Entries a
+/// valid scenario cannot have (out of range, self loops, weights not > 0, repeats: validate()
+/// reports them) are left out, and a dense matrix that is not n x n gives no links, so that this
+/// never fails. Size n.
+template <class S>
+SparseGraph<S> graph_links(const Scenario<S>& sc) {
+  const std::size_t n = sc.size();
+  const auto offsets_distance = [&](std::size_t i, std::size_t j) {
+    return (sc.uavs[i].formation_offset - sc.uavs[j].formation_offset).norm();
+  };
+  std::vector<SparseEntry<S>> entries;
+  if (sc.uses_edges()) {
+    entries.reserve(sc.undirected ? 2 * sc.edges.size() : sc.edges.size());
+    for (const GraphEdge<S>& e : sc.edges) {
+      if (e.i >= n || e.j >= n || e.i == e.j) continue;
+      const S d = e.expected_distance ? *e.expected_distance : offsets_distance(e.i, e.j);
+      entries.push_back({e.i, e.j, e.weight, d});
+      if (sc.undirected)
+        entries.push_back(
+            {e.j, e.i, e.weight, e.expected_distance ? d : offsets_distance(e.j, e.i)});
+    }
+    return SparseGraph<S>(n, std::move(entries));
+  }
+  const auto ni = static_cast<Eigen::Index>(n);
+  if (sc.adjacency.rows() != ni || sc.adjacency.cols() != ni) return SparseGraph<S>(n, {});
+  const bool matrix = sc.expected_distance.rows() == ni && sc.expected_distance.cols() == ni;
+  return SparseGraph<S>::from_dense(sc.adjacency, [&](std::size_t i, std::size_t j) {
+    return matrix ? sc.expected_distance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j))
+                  : offsets_distance(i, j);
+  });
+}
+
+/// The per-UAV configuration that scenario gives UAV k (id k + 1): its row of A as links, in
+/// ascending j. `links`: graph_links(sc), built once for all UAVs (O(links of k) per call).
+template <class S>
+UavSetup<S> make_setup(const Scenario<S>& sc, const SparseGraph<S>& links, std::size_t k) {
+  UavSetup<S> u;
+  u.id = static_cast<int>(k) + 1;
+  u.target = sc.uavs[k].target;
+  u.formation_offset = sc.uavs[k].formation_offset;
+  u.expected_velocity = sc.uavs[k].expected_velocity;
+  if (k < links.size()) {
+    u.links.reserve(links.links(k).size());
+    for (const auto& l : links.links(k))
+      u.links.push_back({static_cast<int>(l.j) + 1, l.weight, l.expected_distance});
+  }
+  return u;
+}
+
+/// The same for one UAV without prepared link lists: O(n) with the dense form, O(n + e log e)
+/// with `edges` (so a loop over every UAV should call graph_links() once instead).
 template <class S>
 UavSetup<S> make_setup(const Scenario<S>& sc, std::size_t k) {
+  if (sc.uses_edges()) return make_setup(sc, graph_links(sc), k);
   UavSetup<S> u;
   u.id = static_cast<int>(k) + 1;
   u.target = sc.uavs[k].target;
@@ -101,6 +186,67 @@ UavSetup<S> make_setup(const Scenario<S>& sc, std::size_t k) {
           {static_cast<int>(j) + 1, sc.adjacency(k, j), sc.expected_distance_between(k, j)});
   return u;
 }
+
+namespace detail {
+
+/// validate()'s checks of the sparse form, each with the path of its element in graph.edges.
+template <class S>
+void validate_edges(const Scenario<S>& sc, IssueCollector& c) {
+  const std::size_t n = sc.size();
+  const auto at = [](std::size_t e, int k) {
+    std::string p = "graph.edges[" + std::to_string(e) + "]";
+    return k < 0 ? p : p + "[" + std::to_string(k) + "]";
+  };
+  const auto id = [](std::size_t k) { return std::to_string(k + 1); };
+  for (std::size_t e = 0; e < sc.edges.size(); ++e) {
+    const GraphEdge<S>& g = sc.edges[e];
+    bool ends = true;
+    for (int k = 0; k < 2; ++k) {
+      const std::size_t v = k == 0 ? g.i : g.j;
+      if (v < n) continue;
+      c.add(at(e, k), "UAV index " + std::to_string(v) + " does not exist (" + std::to_string(n) +
+                          (n == 1 ? " UAV" : " UAVs") + ", 0-based indices)");
+      ends = false;
+    }
+    if (ends && g.i == g.j)
+      c.add(at(e, -1),
+            "a self loop (UAV " + id(g.i) + " to itself): the diagonal must be 0 (a_ii = 0)");
+    if (!(std::isfinite(g.weight) && g.weight > S(0)))
+      c.add(at(e, 2), "weights must be finite and > 0, got " + format_value(g.weight));
+    if (g.expected_distance &&
+        !(std::isfinite(*g.expected_distance) && *g.expected_distance > S(0)))
+      c.add(at(e, 3), "linked UAVs " + id(g.i) + " and " + id(g.j) +
+                          " need an expected distance d_uij > 0, got " +
+                          format_value(*g.expected_distance));
+  }
+  // Repeats: the same (i, j), or with `undirected` the same pair either way round.
+  std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::size_t>> keys;
+  keys.reserve(sc.edges.size());
+  for (std::size_t e = 0; e < sc.edges.size(); ++e) {
+    const GraphEdge<S>& g = sc.edges[e];
+    keys.push_back({sc.undirected ? std::make_pair(std::min(g.i, g.j), std::max(g.i, g.j))
+                                  : std::make_pair(g.i, g.j),
+                    e});
+  }
+  std::sort(keys.begin(), keys.end());  // by key, then edge: a run starts at its first edge
+  std::vector<std::pair<std::size_t, std::size_t>> repeats;  // (edge, the first with its key)
+  for (std::size_t k = 1, first = 0; k < keys.size(); ++k) {
+    if (keys[k].first != keys[first].first) {
+      first = k;
+      continue;
+    }
+    repeats.emplace_back(keys[k].second, keys[first].second);
+  }
+  std::sort(repeats.begin(), repeats.end());
+  for (const auto& [e, f] : repeats) {
+    const GraphEdge<S>& g = sc.edges[e];
+    c.add(at(e, -1), "duplicate edge: UAVs " + id(g.i) + " and " + id(g.j) +
+                         " are already linked by graph.edges[" + std::to_string(f) + "]" +
+                         (sc.undirected ? " (graph.undirected: list each link once)" : ""));
+  }
+}
+
+}  // namespace detail
 
 /// Every problem in the scenario, each with the key path of a scenario file.
 template <class S>
@@ -149,53 +295,117 @@ ConfigIssues validate(const Scenario<S>& sc) {
       if (const char* e = validate(t)) c.add(O, e);
   }
 
-  // Graph: square n x n, weights >= 0, zero diagonal, symmetric if undirected, spanning tree.
-  if (sc.adjacency.rows() != static_cast<long>(n) || sc.adjacency.cols() != static_cast<long>(n)) {
-    c.add("graph.adjacency", "must be " + std::to_string(n) + " x " + std::to_string(n) +
-                                 " (one row and column per UAV), got " +
-                                 std::to_string(sc.adjacency.rows()) + " x " +
-                                 std::to_string(sc.adjacency.cols()));
+  // Graph, dense: square n x n, weights >= 0, zero diagonal, symmetric if undirected, spanning
+  // tree. Sparse: ids in range, no self loops or repeats, weights > 0, spanning tree.
+  const auto ni = static_cast<Eigen::Index>(n);
+  bool graph_ok = false;
+  if (sc.adjacency.size() > 0 && !sc.edges.empty()) {
+    c.add("graph.edges", "give either graph.adjacency or graph.edges, not both");
+  } else if (sc.uses_edges()) {
+    const std::size_t before = out.size();
+    detail::validate_edges(sc, c);
+    if (sc.expected_distance.size() > 0)
+      c.add("graph.expected_distance",
+            "an n x n matrix goes with graph.adjacency; with graph.edges give each edge's "
+            "expected distance (GraphEdge::expected_distance)");
+    if (out.size() == before && !graph_links(sc).has_spanning_tree(sc.undirected))
+      c.add("graph.edges",
+            "the graph has no spanning tree (assumption 3): some UAV receives no information "
+            "from the others");
+    graph_ok = true;
+  } else if (sc.adjacency.rows() != ni || sc.adjacency.cols() != ni) {
+    c.add("graph.adjacency", sc.adjacency.size() == 0 && n > 0
+                                 ? "missing: give graph.adjacency (" + std::to_string(n) + " x " +
+                                       std::to_string(n) + ") or graph.edges (the links)"
+                                 : "must be " + std::to_string(n) + " x " + std::to_string(n) +
+                                       " (one row and column per UAV), got " +
+                                       std::to_string(sc.adjacency.rows()) + " x " +
+                                       std::to_string(sc.adjacency.cols()));
   } else {
-    for (const auto& e : CommunicationGraph<S>(sc.adjacency).validate(sc.undirected))
+    for (const auto& e : CommunicationGraph<S>::validate(sc.adjacency, sc.undirected))
       c.add("graph.adjacency" + e.path, e.message);
-    if (sc.expected_distance.size() > 0 && (sc.expected_distance.rows() != static_cast<long>(n) ||
-                                            sc.expected_distance.cols() != static_cast<long>(n)))
+    if (sc.expected_distance.size() > 0 &&
+        (sc.expected_distance.rows() != ni || sc.expected_distance.cols() != ni))
       c.add("graph.expected_distance", "must be " + std::to_string(n) + " x " + std::to_string(n));
-    else if (out.empty())
-      for (std::size_t k = 0; k < n; ++k) {
-        for (std::size_t j = 0; j < n; ++j)
-          if (j != k && sc.adjacency(k, j) > S(0)) {
-            const S d = sc.expected_distance_between(k, j);
-            if (!(std::isfinite(d) && d > S(0)))
-              c.add(sc.expected_distance.size() > 0
-                        ? "graph.expected_distance[" + std::to_string(k) + "][" +
-                              std::to_string(j) + "]"
-                        : "uavs[" + std::to_string(j) + "].offset",
-                    "linked UAVs " + std::to_string(k + 1) + " and " + std::to_string(j + 1) +
-                        " need an expected distance d_uij > 0, got " + detail::format_value(d));
-          }
-        // Controller parameters are shared: report them once; per-UAV vectors per UAV.
-        for (auto& issue : Controller<S>::validate(sc.controller, make_setup(sc, k), "controller",
-                                                   "uavs[" + std::to_string(k) + "]")) {
-          if (issue.path.find(".links[") != std::string::npos) continue;  // reported above
-          if (k == 0 || issue.path.rfind("controller", 0) != 0) out.push_back(issue);
-        }
+    else
+      graph_ok = true;
+  }
+  if (graph_ok && out.empty()) {
+    const SparseGraph<S> links = graph_links(sc);
+    const bool matrix = !sc.uses_edges() && sc.expected_distance.size() > 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      // (With edges, a d_uij the edge gives was checked above: any left is from the offsets.)
+      for (const auto& l : links.links(k)) {
+        const S d = l.expected_distance;
+        if (!(std::isfinite(d) && d > S(0)))
+          c.add(matrix ? "graph.expected_distance[" + std::to_string(k) + "][" +
+                             std::to_string(l.j) + "]"
+                       : "uavs[" + std::to_string(l.j) + "].offset",
+                "linked UAVs " + std::to_string(k + 1) + " and " + std::to_string(l.j + 1) +
+                    " need an expected distance d_uij > 0, got " + detail::format_value(d));
       }
+      // Controller parameters are shared: report them once; per-UAV vectors per UAV.
+      for (auto& issue : Controller<S>::validate(sc.controller, make_setup(sc, links, k),
+                                                 "controller", "uavs[" + std::to_string(k) + "]")) {
+        if (issue.path.find(".links[") != std::string::npos) continue;  // reported above
+        if (k == 0 || issue.path.rfind("controller", 0) != 0) out.push_back(issue);
+      }
+    }
   }
   if (!out.empty()) return out;
 
-  // Initial geometry: nobody starts inside an obstacle or closer than the safety distance.
+  // Initial geometry: nobody starts inside an obstacle or closer than the safety distance. The
+  // candidates come from a box tree over the obstacles at t = 0 and a grid of the start positions
+  // (queries widened by detail::query_slack, so culling only drops what the exact test rejects),
+  // sorted, so the exact closed-form test reports exactly what, and in the order, the scan of every
+  // UAV against every obstacle and UAV would: O((n + m) log + hits) instead of O(n m + n^2).
+  const std::size_t m = sc.obstacles.size();
+  std::vector<Obstacle<S>> at_start(m);
+  for (std::size_t o = 0; o < m; ++o) at_start[o] = sc.obstacles[o].at(S(0));
+  BoxTree<S> tree;
+  tree.build(m, [&](std::size_t o) { return bounding_box(at_start[o]); });
+  std::vector<std::size_t> ids;
+  // The obstacles within r of p in index order (every one when p or r is not finite).
+  const auto obstacles_near = [&](const Vec3<S>& p, S r) {
+    ids.clear();
+    if (!detail::all_finite(p) || !std::isfinite(r)) {
+      for (std::size_t o = 0; o < m; ++o) ids.push_back(o);
+      return;
+    }
+    tree.for_each_within(p, r + detail::query_slack(r, p.cwiseAbs().maxCoeff()),
+                         [&](std::size_t o) { ids.push_back(o); });
+    std::sort(ids.begin(), ids.end());
+  };
+  const S sep = sc.safety_distance;
+  const bool pairs = n > 1 && sep > S(0);  // a distance is never < 0 (or < NaN)
+  PointGrid<S> grid;
+  if (pairs && std::isfinite(sep))
+    grid.build(
+        n, [&](std::size_t k) -> const Vec3<S>& { return sc.uavs[k].start.position; }, sep);
+  std::vector<std::size_t> close;
   for (std::size_t k = 0; k < n; ++k) {
-    for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
-      const S d = closest_surface_point(sc.obstacles[o].at(S(0)), sc.uavs[k].start.position)
-                      .signed_distance;
+    const Vec3<S>& p = sc.uavs[k].start.position;
+    obstacles_near(p, S(0));
+    for (std::size_t o : ids) {
+      const S d = closest_surface_point(at_start[o], p).signed_distance;
       if (d <= S(0))
         c.add("uavs[" + std::to_string(k) + "].position",
               "starts inside obstacles[" + std::to_string(o) + "] (signed distance " +
                   detail::format_value(d) + " m)");
     }
-    for (std::size_t j = k + 1; j < n; ++j) {
-      const S d = (sc.uavs[k].start.position - sc.uavs[j].start.position).norm();
+    if (!pairs) continue;
+    close.clear();
+    if (std::isfinite(sep)) {
+      grid.for_each_near(Box3<S>{p, p}, sep + detail::query_slack(sep, p.cwiseAbs().maxCoeff()),
+                         [&](std::size_t j, const Vec3<S>&) {
+                           if (j > k) close.push_back(j);
+                         });
+      std::sort(close.begin(), close.end());
+    } else {
+      for (std::size_t j = k + 1; j < n; ++j) close.push_back(j);
+    }
+    for (std::size_t j : close) {
+      const S d = (p - sc.uavs[j].start.position).norm();
       if (d < sc.safety_distance)
         c.add("uavs[" + std::to_string(j) + "].position",
               "starts " + detail::format_value(d) + " m from uavs[" + std::to_string(k) +
@@ -215,8 +425,11 @@ ConfigIssues validate(const Scenario<S>& sc) {
   // (d_omin, A2-A4) that the closest reachable point is farther than stop.arrival_tolerance.
   const S shell =
       sc.controller.algorithm == Algorithm::classic_apf ? S(0) : sc.controller.repulsive.d_min;
-  for (std::size_t k = 0; k < n; ++k)
-    for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
+  const S target_reach =
+      shell - sc.stop.arrival_tolerance > S(0) ? shell - sc.stop.arrival_tolerance : S(0);
+  for (std::size_t k = 0; k < n; ++k) {
+    obstacles_near(sc.uavs[k].target, target_reach);
+    for (std::size_t o : ids) {
       if (sc.obstacles[o].moving) continue;
       const S d = closest_surface_point(sc.obstacles[o].body, sc.uavs[k].target).signed_distance;
       const std::string O = "obstacles[" + std::to_string(o) + "]";
@@ -231,6 +444,7 @@ ConfigIssues validate(const Scenario<S>& sc) {
                   " m) shell by more than stop.arrival_tolerance (" +
                   detail::format_value(sc.stop.arrival_tolerance) + " m): the UAV cannot arrive");
     }
+  }
   return out;
 }
 

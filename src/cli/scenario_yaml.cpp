@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <utility>
 
 #include "yaml_reader.hpp"
@@ -263,15 +264,24 @@ class ScenarioConverter {
 
   void convert_graph(const Map& root) {
     const long n = uav_count_;
-    const Map g = r_.sub(root, "graph", {"undirected", "adjacency", "expected_distance"});
+    const Map g = r_.sub(root, "graph", {"undirected", "adjacency", "edges", "expected_distance"});
     r_.boolean(g, "undirected", sc_.undirected);
-    if (r_.has(g, "adjacency")) {
+    const bool dense = r_.has(g, "adjacency"), sparse = r_.has(g, "edges");
+    if (dense && sparse) {
+      r_.fail("graph.edges",
+              "give either graph.adjacency (the n x n matrix) or graph.edges (the list of links), "
+              "not both");
+      graph_failed_ = true;
+    } else if (sparse) {
+      if (!read_edges(r_.get(g, "edges"), n)) graph_failed_ = true;
+    } else if (dense) {
       if (!read_matrix(r_.get(g, "adjacency"), "graph.adjacency", n, sc_.adjacency))
         graph_failed_ = true;
     } else if (n > 1) {
       r_.fail("graph.adjacency", "required key missing (an " + std::to_string(n) + " x " +
                                      std::to_string(n) +
-                                     " list of lists: a_ij > 0 when UAV i receives from UAV j)");
+                                     " list of lists: a_ij > 0 when UAV i receives from UAV j; "
+                                     "or graph.edges, a list of links [i, j, a_ij])");
       graph_failed_ = true;
     } else {
       sc_.adjacency = MatrixXd::Zero(std::max(n, 0L), std::max(n, 0L));
@@ -280,22 +290,126 @@ class ScenarioConverter {
       const YAML::Node e = r_.get(g, "expected_distance");
       if (e.IsScalar()) {
         double d = 0;
-        if (r_.read_number(e, "graph.expected_distance", d))
-          sc_.expected_distance = MatrixXd::Constant(std::max(n, 0L), std::max(n, 0L), d);
-        else
+        if (!r_.read_number(e, "graph.expected_distance", d))
           expected_failed_ = true;
+        else if (sparse)  // every edge without its own d_uij
+          for (GraphEdge<double>& edge : sc_.edges) {
+            if (!edge.expected_distance) edge.expected_distance = d;
+          }
+        else
+          sc_.expected_distance = MatrixXd::Constant(std::max(n, 0L), std::max(n, 0L), d);
+      } else if (sparse) {
+        r_.fail("graph.expected_distance",
+                "with graph.edges, expected distances are one number for every edge, or each "
+                "edge's own as its 4th element [i, j, a_ij, d_uij]; got " +
+                    describe(e));
+        expected_failed_ = true;
       } else if (!read_matrix(e, "graph.expected_distance", n, sc_.expected_distance)) {
         expected_failed_ = true;
       }
     }
     // A graph that could not be read is replaced by a valid stand-in (a chain with unit weights
-    // and unit distances) so that iapf::validate still checks everything else.
+    // and unit distances, as edges: O(n) whatever n) so that iapf::validate still checks
+    // everything else.
     if (n > 0 && graph_failed_) {
-      sc_.adjacency = MatrixXd::Zero(n, n);
-      for (long i = 0; i + 1 < n; ++i) sc_.adjacency(i, i + 1) = sc_.adjacency(i + 1, i) = 1;
+      sc_.adjacency.resize(0, 0);
+      sc_.expected_distance.resize(0, 0);
+      sc_.edges.clear();
+      for (long i = 0; i + 1 < n; ++i) {
+        GraphEdge<double> edge;
+        edge.i = static_cast<std::size_t>(i);
+        edge.j = static_cast<std::size_t>(i + 1);
+        edge.expected_distance = 1.0;
+        sc_.edges.push_back(edge);
+      }
+      if (n == 1) sc_.adjacency = MatrixXd::Zero(1, 1);
       sc_.undirected = true;
+    } else if (n > 0 && expected_failed_) {
+      if (sparse)
+        for (GraphEdge<double>& edge : sc_.edges) edge.expected_distance = 1.0;
+      else
+        sc_.expected_distance = MatrixXd::Ones(n, n);
     }
-    if (n > 0 && (graph_failed_ || expected_failed_)) sc_.expected_distance = MatrixXd::Ones(n, n);
+  }
+
+  /// graph.edges: a list of links [i, j], [i, j, a_ij] or [i, j, a_ij, d_uij] with 1-based UAV
+  /// ids (UAV i receives from UAV j; weight 1 when not given). The ids are checked here; the
+  /// rest (self loops, repeats, weights, distances, spanning tree) by iapf::validate.
+  bool read_edges(const YAML::Node& node, long n) {
+    if (n <= 0) return true;  // no UAVs (reported with uavs): no graph to check
+    const std::string path = "graph.edges";
+    const std::string uavs = std::to_string(n) + (n == 1 ? " UAV" : " UAVs");
+    if (!node.IsSequence()) {
+      r_.fail(path, "expected a list of links [i, j, a_ij] (UAV i receives from UAV j, ids 1 to " +
+                        std::to_string(n) + "), got " + describe(node));
+      return false;
+    }
+    if (node.size() == 0) {
+      if (n > 1) {
+        r_.fail(path, "the graph has no spanning tree (assumption 3): the list of links is empty");
+        return false;
+      }
+      sc_.adjacency = MatrixXd::Zero(std::max(n, 0L), std::max(n, 0L));  // one UAV: no links
+      return true;
+    }
+    std::vector<GraphEdge<double>> edges;
+    edges.reserve(node.size());
+    bool ok = true;
+    for (std::size_t k = 0; k < node.size(); ++k) {
+      const YAML::Node item = node[k];
+      const std::string ip = index_path(path, k);
+      r_.note(ip, item);
+      if (!item.IsSequence() || item.size() < 2 || item.size() > 4) {
+        r_.fail(ip,
+                "expected a link [i, j, a_ij] or [i, j, a_ij, d_uij] (UAV ids, weight, expected "
+                "distance in m), got " +
+                    describe(item));
+        ok = false;
+        continue;
+      }
+      GraphEdge<double> e;
+      bool item_ok = true;
+      for (std::size_t c = 0; c < 2; ++c) {
+        const YAML::Node v = item[c];
+        const std::string vp = index_path(ip, c);
+        r_.note(vp, v);
+        double x = 0;
+        if (!r_.read_number(v, vp, x)) {
+          item_ok = false;
+        } else if (!(x == std::floor(x))) {
+          r_.fail(vp, "expected a UAV id (an integer from 1 to " + std::to_string(n) + "), got " +
+                          v.Scalar());
+          item_ok = false;
+        } else if (!(x >= 1 && x <= static_cast<double>(n))) {
+          r_.fail(vp, "UAV id " + v.Scalar() + " does not exist (" + uavs + ")");
+          item_ok = false;
+        } else {
+          (c == 0 ? e.i : e.j) = static_cast<std::size_t>(x) - 1;
+        }
+      }
+      if (item.size() >= 3) {
+        const std::string wp = index_path(ip, 2);
+        r_.note(wp, item[2]);
+        item_ok = r_.read_number(item[2], wp, e.weight) && item_ok;
+      }
+      if (item.size() == 4) {
+        const std::string dp = index_path(ip, 3);
+        r_.note(dp, item[3]);
+        double d = 0;
+        if (r_.read_number(item[3], dp, d))
+          e.expected_distance = d;
+        else
+          item_ok = false;
+      }
+      if (item_ok)
+        edges.push_back(e);
+      else
+        ok = false;
+    }
+    if (!ok) return false;
+    sc_.edges = std::move(edges);
+    sc_.adjacency.resize(0, 0);
+    return true;
   }
 
   void convert_obstacles(const Map& root) {

@@ -13,6 +13,8 @@
   cli_test.py sigint    EXE SCENARIO OUT
   cli_test.py threads   EXE SCENARIO OUT [-- iapf_sim args...]
                         (--threads 1 and --threads 3 write byte-identical files)
+  cli_test.py same      EXE OUT A.yaml B.yaml [-- iapf_sim args... [--b args for B only...]]
+                        (two descriptions of one scenario write byte-identical files)
   cli_test.py swarm     EXE OUT N
                         (a generated N-UAV scenario runs end to end; pairs.csv in the default
                         --pairs auto holds exactly the graph edges when N > 16)
@@ -792,6 +794,38 @@ def cmd_threads(exe, scenario, out_root, extra):
     check(out_a == out_b, "the terminal summaries differ beyond the wall time:\n%s\n---\n%s" % (out_a, out_b))
 
 
+def cmd_same(exe, out_root, scenario_a, scenario_b, common, only_b):
+    """Two scenario files (or one with overrides for the second run) that describe the same
+    scenario, e.g. a graph given as graph.adjacency and as graph.edges: every output file is the
+    same bytes (summary.json up to the scenario name and file), and so is the terminal summary
+    (up to its first line, the output directory and the wall time)."""
+    files = ["trajectories.csv", "obstacles.csv", "metrics.csv", "pairs.csv"]
+    runs = []
+    for tag, scenario, extra in (("a", scenario_a, common), ("b", scenario_b, common + only_b)):
+        out_dir = os.path.join(out_root, tag)
+        shutil.rmtree(out_dir, ignore_errors=True)
+        cmd = [exe, scenario, "--out", out_dir] + extra
+        rc, out, err = run(cmd, timeout=120)
+        if not check(rc == 0, "%s: exit status %d%s" % (" ".join(cmd), rc, show(rc, out, err))):
+            return
+        data = {}
+        for f in files:
+            with open(os.path.join(out_dir, f), "rb") as fh:
+                data[f] = fh.read()
+        with open(os.path.join(out_dir, "summary.json")) as fh:
+            js = json.load(fh)
+        for key in ("scenario", "file"):
+            js.pop(key, None)
+        lines = comparable_stdout(out, out_dir).splitlines()
+        runs.append((data, js, "\n".join(l for l in lines if not l.startswith("scenario "))))
+    (a, ja, out_a), (b, jb, out_b) = runs
+    for f in files:
+        check(len(a[f]) > 0 and a[f] == b[f], "%s differs between %s and %s" % (f, scenario_a, scenario_b))
+    check(a["pairs.csv"].count(b"\n") > 1, "pairs.csv has no rows: the comparison is empty")
+    check(ja == jb, "summary.json differs beyond the scenario name and file")
+    check(out_a == out_b, "the terminal summaries differ:\n%s\n---\n%s" % (out_a, out_b))
+
+
 def swarm_yaml(n):
     """n UAVs on a grid 8 m apart flying +x in formation past a field of small spheres placed in
     the grid's gaps (within d_omax of the UAVs from the start); a ring graph i +- 1, i +- 2."""
@@ -895,6 +929,14 @@ def main(argv):
     elif cmd == "threads":
         extra = rest[3:] if len(rest) > 2 and rest[2] == "--" else []
         cmd_threads(exe, rest[0], rest[1], extra)
+    elif cmd == "same":
+        extra = rest[3:]
+        common = extra[1:] if extra[:1] == ["--"] else []
+        only_b = []
+        if "--b" in common:
+            k = common.index("--b")
+            common, only_b = common[:k], common[k + 1:]
+        cmd_same(exe, rest[0], rest[1], rest[2], common, only_b)
     elif cmd == "swarm":
         cmd_swarm(exe, rest[0], rest[1])
     else:
