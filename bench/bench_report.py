@@ -116,7 +116,7 @@ def gbench(path):
         for key in sorted(sim, key=lambda t: (-t[3], t[0], t[1], t[2])):
             bs = sim[key]
             md, w, _ = med_max(bs, "real_time")
-            rates = [b["agent_steps"] / (to_ns(b, "real_time") * 1e-9) for b in bs]
+            rates = [key[0] / (to_ns(b, "real_time") * 1e-9) for b in bs]  # N per step time
             med[key] = md
             print(f"| {key[0]} | {key[1]} | {key[2]} | {'on' if key[3] else 'all pairs'} | "
                   f"{fmt_ns(md)} [{fmt_ns(w)}] | {statistics.median(rates):.3g} [{min(rates):.3g}] |")

@@ -10,9 +10,10 @@
 // >= 5 m from every obstacle surface. Each UAV is linked to its ring neighbours i +- 1, i +- 2
 // (a_ij = 2, d_uij = the start distance); the diamond's controller (A4) and dynamics (dt 0.05 s,
 // v_max 10 m/s).
-// Arguments: N, M, threads (1, or 2 = both cores here) and broadphase (1: grid + AABB trees, 0:
-// the all-pairs reference, O(N^2 + N M)). Counter agent_steps = N per iteration; bench_report.py
-// divides by the wall time. Formation metrics are on (the CLI's default).
+// Arguments: N, M, threads (1, or 2 = both cores here) and broadphase (1: UAV and obstacle column
+// grids, 0: the all-pairs reference, O(N^2 + N M)). One iteration = one step of N UAVs, so
+// agent-steps/s = N / wall time per iteration (bench_report.py). Formation metrics are on (the
+// CLI's default).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -32,8 +32,9 @@ def load(path):
         if not m:
             continue
         scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b.get("time_unit", "ns")]
-        runs.setdefault(tuple(int(g) for g in m.groups()), []).append(
-            (b["real_time"] * scale, b["agent_steps"]))
+        key = tuple(int(g) for g in m.groups())
+        # real_time is per iteration (one step of N UAVs): N agent-steps per real_time.
+        runs.setdefault(key, []).append((b["real_time"] * scale, key[0]))
     return runs
 
 

@@ -94,6 +94,7 @@ class Simulator {
     }
     uav_chunks_ = (n + kUavChunk - 1) / kUavChunk;
     obstacle_chunks_ = (m + kObstacleChunk - 1) / kObstacleChunk;
+    parallel_ = pool_->size() > 1 && (uav_chunks_ >= 2 || obstacle_chunks_ >= 4);
     close_chunks_.resize(uav_chunks_);
     for (auto& c : close_chunks_) c.reserve(kUavChunk);
     inside_chunks_.resize(obstacle_chunks_);
@@ -122,7 +123,7 @@ class Simulator {
   void step() noexcept {
     ++steps_;
     time_ = static_cast<S>(steps_) * sc_.dt;  // no drift from repeated addition
-    pool_->run(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned) {
+    run_chunks(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned) {
       if (c < uav_chunks_) {
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
         for (std::size_t k = c * kUavChunk; k < end; ++k)
@@ -145,7 +146,8 @@ class Simulator {
   std::size_t step_count() const noexcept { return steps_; }
   const Scenario<S>& scenario() const noexcept { return sc_; }
   const SimulatorOptions& options() const noexcept { return options_; }
-  /// Threads actually used (options().threads resolved).
+  /// Threads of the pool (options().threads resolved). Steps with little work (one chunk of UAVs
+  /// and few obstacles) run on the calling thread alone.
   unsigned threads() const noexcept { return pool_->size(); }
   const std::vector<AgentState<S>>& states() const noexcept { return states_; }
   const std::vector<ControlOutput<S>>& outputs() const noexcept { return outputs_; }
@@ -240,6 +242,18 @@ class Simulator {
     std::vector<std::uint32_t> ids;
   };
 
+  /// The pool for steps with enough work to share (several UAV chunks, or many obstacles): below
+  /// that, waking a second thread costs more than the step (measured: 4 UAVs, 2 threads, 40x
+  /// slower per step before this rule).
+  template <class F>
+  void run_chunks(std::size_t chunks, F&& f) noexcept {
+    if (parallel_) {
+      pool_->run(chunks, f);
+    } else {
+      for (std::size_t c = 0; c < chunks; ++c) f(c, 0u);
+    }
+  }
+
   static std::size_t chunk_end(std::size_t c, std::size_t size, std::size_t total) noexcept {
     const std::size_t end = (c + 1) * size;
     return end < total ? end : total;
@@ -252,7 +266,7 @@ class Simulator {
       // 10 000 uniform UAVs with ~30 in range: 0.87 us per query at range, 1.3 us at range / 2,
       // where the column overhead outweighs the fewer candidates.)
       broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
-    pool_->run(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned worker) {
+    run_chunks(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned worker) {
       if (c < uav_chunks_) {
         Scratch& w = scratch_[worker];
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
@@ -361,6 +375,7 @@ class Simulator {
   std::unique_ptr<ThreadPool> pool_;
   std::vector<Scratch> scratch_;
   std::size_t uav_chunks_ = 0, obstacle_chunks_ = 0;
+  bool parallel_ = false;  ///< worth dispatching to the pool (see run_chunks)
   std::vector<std::vector<IndexPair>> close_chunks_, inside_chunks_;
   Broadphase<S> broadphase_;
   Proximity<S> proximity_;

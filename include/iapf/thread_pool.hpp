@@ -33,7 +33,7 @@ class ThreadPool {
   ~ThreadPool() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
+      stop_.store(true, std::memory_order_release);
     }
     wake_.notify_all();
     for (auto& t : workers_) t.join();
@@ -52,23 +52,41 @@ class ThreadPool {
       return;
     }
     using Fn = std::remove_reference_t<F>;
+    job_ = const_cast<void*>(static_cast<const void*>(std::addressof(f)));
+    call_ = [](void* job, std::size_t c, unsigned w) { (*static_cast<Fn*>(job))(c, w); };
+    chunks_ = chunks;
+    next_.store(0, std::memory_order_relaxed);
+    busy_.store(static_cast<unsigned>(workers_.size()), std::memory_order_relaxed);
     {
+      // The release publishes job_, call_, chunks_ to the workers that acquire generation_.
       std::lock_guard<std::mutex> lock(mutex_);
-      job_ = const_cast<void*>(static_cast<const void*>(std::addressof(f)));
-      call_ = [](void* job, std::size_t c, unsigned w) { (*static_cast<Fn*>(job))(c, w); };
-      chunks_ = chunks;
-      next_.store(0, std::memory_order_relaxed);
-      busy_ = static_cast<unsigned>(workers_.size());
-      ++generation_;
+      generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     drain(0);
+    // Wait for the workers: spin first (a step's parallel parts come microseconds apart, and a
+    // sleeping thread takes ~100 us to wake on a busy VM), then block.
+    for (unsigned spin = 0; spin < kSpin; ++spin) {
+      if (busy_.load(std::memory_order_acquire) == 0) return;
+      pause();
+    }
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [this] { return busy_ == 0; });
-    job_ = nullptr;
+    done_.wait(lock, [this] { return busy_.load(std::memory_order_acquire) == 0; });
   }
 
  private:
+  // Pauses before blocking: ~10-140 cycles each (by CPU model), i.e. roughly 10-130 us: short
+  // enough not to hold a shared core for long, long enough to bridge a step's serial parts.
+  static constexpr unsigned kSpin = 2000;
+
+  static void pause() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+  }
+
   void drain(unsigned worker) noexcept {
     for (;;) {
       const std::size_t c = next_.fetch_add(1, std::memory_order_relaxed);
@@ -80,16 +98,25 @@ class ThreadPool {
   void work(unsigned worker) {
     unsigned long seen = 0;
     for (;;) {
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-        if (stop_) return;
-        seen = generation_;
+      bool ready = false;
+      for (unsigned spin = 0; spin < kSpin && !ready; ++spin) {
+        ready = generation_.load(std::memory_order_acquire) != seen ||
+                stop_.load(std::memory_order_acquire);
+        if (!ready) pause();
       }
+      if (!ready) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] {
+          return stop_.load(std::memory_order_acquire) ||
+                 generation_.load(std::memory_order_acquire) != seen;
+        });
+      }
+      if (stop_.load(std::memory_order_acquire)) return;
+      seen = generation_.load(std::memory_order_acquire);
       drain(worker);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (--busy_ == 0) done_.notify_one();
+      if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(mutex_);  // the caller may be about to block
+        done_.notify_one();
       }
     }
   }
@@ -98,9 +125,9 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  bool stop_ = false;
-  unsigned long generation_ = 0;
-  unsigned busy_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<unsigned long> generation_{0};
+  std::atomic<unsigned> busy_{0};
   void* job_ = nullptr;
   void (*call_)(void*, std::size_t, unsigned) = nullptr;
   std::size_t chunks_ = 0;
