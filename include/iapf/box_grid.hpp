@@ -48,6 +48,7 @@ class BoxGrid {
       all.extend(boxes_[i]);
       ++present;
     }
+    bounds_ = all;
     origin_ = all.empty() ? Vec3<S>::Zero() : all.lo;
     const S wx = all.empty() ? S(0) : all.hi.x() - all.lo.x();
     const S wy = all.empty() ? S(0) : all.hi.y() - all.lo.y();
@@ -124,6 +125,8 @@ class BoxGrid {
   }
 
   const Box3<S>& box(std::size_t id) const noexcept { return boxes_[id]; }
+  /// Union of the listed boxes (empty when none).
+  const Box3<S>& bounds() const noexcept { return bounds_; }
 
  private:
   std::size_t along(S width) const noexcept {
@@ -151,6 +154,7 @@ class BoxGrid {
   std::vector<std::uint32_t> start_, large_;
   std::vector<Entry> entries_;
   std::size_t nx_ = 1, ny_ = 1;
+  Box3<S> bounds_;
   Vec3<S> origin_ = Vec3<S>::Zero();
   S cell_ = S(1), inv_cell_ = S(1), tolerance_ = S(0);
 };

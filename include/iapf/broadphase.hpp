@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "iapf/box_grid.hpp"
@@ -163,6 +164,32 @@ class Broadphase {
       }
       inside.resize(first);
       r = grow(best, r);
+    }
+  }
+
+  /// The obstacle whose surface is nearest to p (closest_surface_point's signed distance, ties to
+  /// the smaller index), exact, by a growing search of the obstacle grids; `hint` > 0 as in
+  /// nearest_uav(). The candidates go through `scratch` (sized for every obstacle at set-up).
+  Nearest<S> nearest_obstacle(const Vec3<S>& p, Span<const Obstacle<S>> obstacles, S hint,
+                              std::vector<std::uint32_t>& scratch) const {
+    if (obstacles.empty() || !detail::all_finite(p)) return {};
+    Box3<S> all = static_tree_.bounds();
+    if (any_moving_) all.extend(moving_tree_.bounds());
+    S r = hint > S(0) && hint < std::numeric_limits<S>::max() ? hint : S(0.5) * cell_;
+    for (;;) {
+      scratch.clear();
+      obstacles_near(p, r, scratch);
+      Nearest<S> best;
+      for (std::uint32_t o : scratch) {
+        const S d = closest_surface_point(obstacles[o], p).signed_distance;
+        if (best.improved_by(d, static_cast<int>(o))) best = {d, static_cast<int>(o)};
+      }
+      // Every obstacle at the best distance or closer was a candidate (box distance <= surface
+      // distance), or the search ball already held every obstacle.
+      if ((best.index >= 0 && best.distance <= r) || Box3<S>::around(p, r).contains(all) ||
+          !(r < std::numeric_limits<S>::max()))
+        return best;
+      r = best.index >= 0 && best.distance > r ? best.distance : S(4) * r;
     }
   }
 

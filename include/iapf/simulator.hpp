@@ -109,6 +109,10 @@ class Simulator {
                  : sc_.controller.repulsive.d_max;
     range_ = sc_.effective_sensing_range();
     max_step_ = sc_.dynamics.max_speed * sc_.dt;
+    for (const ObstacleTrack<S>& t : sc_.obstacles)
+      if (t.moving && t.speed * sc_.dt > max_obstacle_step_) max_obstacle_step_ = t.speed * sc_.dt;
+    per_obstacle_ = !options_.broadphase || sc_.metrics.enabled;
+    uav_obstacle_nearest_.assign(per_obstacle_ ? 0 : n, Nearest<S>());
     for (std::size_t o = 0; o < m; ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
     if (options_.broadphase)
       broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_);
@@ -157,7 +161,10 @@ class Simulator {
   /// Streaming run metrics (docs/metrics.md), observed at every step unless
   /// scenario().metrics.enabled is false (then only its per-instant functions are meaningful).
   const FormationMetrics<S>& metrics() const noexcept { return metrics_; }
-  /// Who was close to whom at the current time (what statistics() and metrics() consumed).
+  /// Who was close to whom at the current time (what statistics() and metrics() consumed). With
+  /// the broadphase and metrics.enabled false, only separation, clearance, uav_nearest and
+  /// close_pairs are kept up to date (obstacle_nearest and inside_pairs feed only the metrics,
+  /// and cost O(m) per step).
   const Proximity<S>& proximity() const noexcept { return proximity_; }
   const Controller<S>& controller(std::size_t k) const noexcept { return controllers_[k]; }
 
@@ -266,7 +273,10 @@ class Simulator {
       // 10 000 uniform UAVs with ~30 in range: 0.87 us per query at range, 1.3 us at range / 2,
       // where the column overhead outweighs the fewer candidates.)
       broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
-    run_chunks(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned worker) {
+    // Per-obstacle nearest UAVs feed the formation metrics (each obstacle's closest approach,
+    // collisions); without them the statistics need only the clearance, found per UAV.
+    const std::size_t obstacle_chunks = per_obstacle_ ? obstacle_chunks_ : 0;
+    run_chunks(uav_chunks_ + obstacle_chunks, [this](std::size_t c, unsigned worker) {
       if (c < uav_chunks_) {
         Scratch& w = scratch_[worker];
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
@@ -332,6 +342,14 @@ class Simulator {
       w.near_obstacles.clear();
       for (std::uint32_t o : w.ids) w.near_obstacles.push_back(obstacles_[o]);
       in.obstacles = Span<const Obstacle<S>>(w.near_obstacles.data(), w.near_obstacles.size());
+      if (!per_obstacle_) {  // this UAV's clearance, from last step's plus the largest motion
+        Nearest<S>& nearest = uav_obstacle_nearest_[i];
+        const S hint = nearest.index >= 0
+                           ? nearest.distance + S(1.01) * (max_step_ + max_obstacle_step_)
+                           : S(0);
+        nearest = broadphase_.nearest_obstacle(
+            xi, Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size()), hint, w.ids);
+      }
     } else {
       for (std::size_t j = 0; j < states_.size(); ++j) sense(j);
       in.obstacles = Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size());
@@ -356,11 +374,27 @@ class Simulator {
       for (const auto& c : inside_chunks_)
         proximity_.inside_pairs.insert(proximity_.inside_pairs.end(), c.begin(), c.end());
       detail::reduce_proximity(proximity_);
+      if (!per_obstacle_) reduce_uav_clearance();
     } else {
       all_pairs_proximity(states, obstacles, sc_.safety_distance, proximity_);
     }
     if (sc_.metrics.enabled) metrics_.observe(time_, states, proximity_);
     stats_.observe(time_, states, targets, proximity_.separation, proximity_.clearance);
+  }
+
+  /// Clearance from the per-UAV nearest obstacles, with the all-pairs scan's tie-break (smallest
+  /// UAV id, then smallest obstacle index).
+  void reduce_uav_clearance() noexcept {
+    proximity_.clearance = Clearance<S>();
+    for (std::size_t i = 0; i < uav_obstacle_nearest_.size(); ++i) {
+      const Nearest<S>& nb = uav_obstacle_nearest_[i];
+      if (nb.index < 0) continue;
+      const Clearance<S>& c = proximity_.clearance;
+      // Strictly smaller only: UAVs in increasing order, so ties keep the smallest UAV id, and
+      // each UAV's nearest already has the smallest obstacle index among its ties.
+      if (nb.distance < c.distance)
+        proximity_.clearance = {nb.distance, static_cast<int>(i) + 1, nb.index};
+    }
   }
 
   Scenario<S> sc_;
@@ -376,6 +410,10 @@ class Simulator {
   std::vector<Scratch> scratch_;
   std::size_t uav_chunks_ = 0, obstacle_chunks_ = 0;
   bool parallel_ = false;  ///< worth dispatching to the pool (see run_chunks)
+  /// Broadphase and metrics on: per-obstacle nearest UAVs; else per-UAV nearest obstacles.
+  bool per_obstacle_ = true;
+  std::vector<Nearest<S>> uav_obstacle_nearest_;
+  S max_obstacle_step_ = S(0);
   std::vector<std::vector<IndexPair>> close_chunks_, inside_chunks_;
   Broadphase<S> broadphase_;
   Proximity<S> proximity_;
