@@ -104,42 +104,45 @@ def gbench(path):
     sim = {}
     for name, bs in runs.items():
         m = re.match(r"simulator_step/double/N:(\d+)/M:(\d+)/threads:(\d+)/broadphase:(\d)"
-                     r"(/real_time)?$", name)
+                     r"/metrics:(\d)(/real_time)?$", name)
         if m:
-            sim[tuple(int(g) for g in m.groups()[:4])] = bs
+            sim[tuple(int(g) for g in m.groups()[:5])] = bs
     if sim:
-        print("### Simulator::step, double, 1 body per (50 m)^3, metrics on (wall time)\n")
-        print("| N | M | threads | broadphase | per step, wall median [worst] | "
+        print("### Simulator::step, double, 1 body per (50 m)^3 (wall time)\n")
+        print("| N | M | threads | broadphase | metrics | per step, wall median [worst] | "
               "agent-steps/s median [worst] |")
-        print("|---|---|---|---|---|---|")
+        print("|---|---|---|---|---|---|---|")
         med = {}
-        for key in sorted(sim, key=lambda t: (-t[3], t[0], t[1], t[2])):
+        for key in sorted(sim, key=lambda t: (-t[3], -t[4], t[0], t[1], t[2])):
             bs = sim[key]
             md, w, _ = med_max(bs, "real_time")
             rates = [key[0] / (to_ns(b, "real_time") * 1e-9) for b in bs]  # N per step time
             med[key] = md
             print(f"| {key[0]} | {key[1]} | {key[2]} | {'on' if key[3] else 'all pairs'} | "
+                  f"{'on' if key[4] else 'off'} | "
                   f"{fmt_ns(md)} [{fmt_ns(w)}] | {statistics.median(rates):.3g} [{min(rates):.3g}] |")
         print()
         # Growth in M at fixed N (sub-linear is what the broadphase promises).
-        print("Growth with M at fixed N (broadphase, 1 thread): step time ratio to M = 8\n")
-        for n in sorted({k[0] for k in sim}):
-            base = med.get((n, 8, 1, 1))
-            if not base:
-                continue
-            cells = [f"M = {m}: x{med[(n, m, 1, 1)] / base:.2f}" for m in (1000, 10000)
-                     if (n, m, 1, 1) in med]
-            print(f"- N = {n}: " + ", ".join(cells))
-        print()
+        for metrics in (1, 0):
+            print(f"Growth with M at fixed N (broadphase, 1 thread, metrics {'on' if metrics else 'off'}):"
+                  " step time ratio to M = 8\n")
+            for n in sorted({k[0] for k in sim}):
+                base = med.get((n, 8, 1, 1, metrics))
+                if not base:
+                    continue
+                cells = [f"M = {m}: x{med[(n, m, 1, 1, metrics)] / base:.2f}" for m in (1000, 10000)
+                         if (n, m, 1, 1, metrics) in med]
+                print(f"- N = {n}: " + ", ".join(cells))
+            print()
         print("Thread speed-up (1 -> 2 threads, broadphase):\n")
         for n, m_ in sorted({(k[0], k[1]) for k in sim}):
-            if (n, m_, 1, 1) in med and (n, m_, 2, 1) in med:
-                print(f"- N = {n}, M = {m_}: x{med[(n, m_, 1, 1)] / med[(n, m_, 2, 1)]:.2f}")
+            if (n, m_, 1, 1, 1) in med and (n, m_, 2, 1, 1) in med:
+                print(f"- N = {n}, M = {m_}: x{med[(n, m_, 1, 1, 1)] / med[(n, m_, 2, 1, 1)]:.2f}")
         print()
         print("Broadphase speed-up over all pairs (1 thread):\n")
         for n, m_ in sorted({(k[0], k[1]) for k in sim}):
-            if (n, m_, 1, 0) in med and (n, m_, 1, 1) in med:
-                print(f"- N = {n}, M = {m_}: x{med[(n, m_, 1, 0)] / med[(n, m_, 1, 1)]:.1f}")
+            if (n, m_, 1, 0, 1) in med and (n, m_, 1, 1, 1) in med:
+                print(f"- N = {n}, M = {m_}: x{med[(n, m_, 1, 0, 1)] / med[(n, m_, 1, 1, 1)]:.1f}")
         print()
 
 

@@ -12,8 +12,8 @@
 // v_max 10 m/s).
 // Arguments: N, M, threads (1, or 2 = both cores here) and broadphase (1: UAV and obstacle column
 // grids, 0: the all-pairs reference, O(N^2 + N M)). One iteration = one step of N UAVs, so
-// agent-steps/s = N / wall time per iteration (bench_report.py). Formation metrics are on (the
-// CLI's default).
+// agent-steps/s = N / wall time per iteration (bench_report.py). metrics: 1 = formation metrics
+// on (the CLI's default: every obstacle's closest approach is tracked, O(M) per step), 0 = off.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -32,7 +32,7 @@ using S = double;
 
 constexpr S kCell = 50;  // [m] side of the cube each body gets: density 1 / 125 000 m^3
 
-iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m) {
+iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m, bool metrics = true) {
   iapf::Scenario<S> sc;
   sc.name = "bench";
   sc.controller = iapf_bench::diamond_params<S>();
@@ -41,6 +41,7 @@ iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m) {
   sc.duration = 1e9;
   sc.safety_distance = 2;
   sc.stop.when_all_arrived = false;
+  sc.metrics.enabled = metrics;
   const S L = kCell * std::cbrt(static_cast<S>(n + m));
   auto g = iapf_bench::rng(7 * n + m);
   std::uniform_real_distribution<S> u(0, L);
@@ -136,17 +137,19 @@ void simulator_step(benchmark::State& state) {
   iapf::SimulatorOptions options;
   options.threads = static_cast<unsigned>(state.range(2));
   options.broadphase = state.range(3) != 0;
+  const bool metrics = state.range(4) != 0;
   // One simulator per benchmark, kept across its repetitions (set-up of N = M = 10000 takes
   // seconds): each repetition goes on stepping the same run.
   static std::unique_ptr<iapf::Simulator<S>> sim;
   static std::string key;
   const std::string name = std::to_string(n) + "/" + std::to_string(m) + "/" +
-                           std::to_string(options.threads) + "/" + std::to_string(state.range(3));
+                           std::to_string(options.threads) + "/" + std::to_string(state.range(3)) + "/" +
+                           std::to_string(state.range(4));
   if (key != name) {
     sim.reset();
     key.clear();
     try {
-      sim = std::make_unique<iapf::Simulator<S>>(make_scenario(n, m), options);
+      sim = std::make_unique<iapf::Simulator<S>>(make_scenario(n, m, metrics), options);
     } catch (const std::exception& e) {
       state.SkipWithError(e.what());
       return;
@@ -169,9 +172,10 @@ void simulator_step(benchmark::State& state) {
 // finishes in reasonable time, to show what the broadphase buys.
 BENCHMARK(simulator_step)
     ->Name("simulator_step/double")
-    ->ArgNames({"N", "M", "threads", "broadphase"})
-    ->ArgsProduct({{4, 100, 1000, 10000}, {8, 1000, 10000}, {1, 2}, {1}})
-    ->ArgsProduct({{100, 1000}, {8, 1000}, {1}, {0}})
+    ->ArgNames({"N", "M", "threads", "broadphase", "metrics"})
+    ->ArgsProduct({{4, 100, 1000, 10000}, {8, 1000, 10000}, {1, 2}, {1}, {1}})
+    ->ArgsProduct({{4, 100, 1000, 10000}, {8, 1000, 10000}, {1}, {1}, {0}})
+    ->ArgsProduct({{100, 1000}, {8, 1000}, {1}, {0}, {1}})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 

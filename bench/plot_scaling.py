@@ -18,7 +18,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-PATTERN = re.compile(r"simulator_step/double/N:(\d+)/M:(\d+)/threads:(\d+)/broadphase:(\d)")
+PATTERN = re.compile(r"simulator_step/double/N:(\d+)/M:(\d+)/threads:(\d+)/broadphase:(\d)"
+                     r"/metrics:(\d)")
 
 
 def load(path):
@@ -46,9 +47,10 @@ def main(argv):
         sys.exit(f"plot_scaling.py: no simulator_step rows in {argv[0]}")
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
     for n in sorted({k[0] for k in runs}):
-        for bp, style in ((1, "-o"), (0, "--x")):
+        for bp, metrics, style, tag in ((1, 1, "-o", ""), (1, 0, ":s", ", metrics off"),
+                                        (0, 1, "--x", ", all pairs")):
             pts = sorted((k[1], [t for t, _ in v]) for k, v in runs.items()
-                         if k[0] == n and k[2] == 1 and k[3] == bp)
+                         if k[0] == n and k[2] == 1 and k[3] == bp and k[4] == metrics)
             if not pts:
                 continue
             ms = [m for m, _ in pts]
@@ -56,7 +58,7 @@ def main(argv):
             lo = [med[i] - min(t) * 1e3 for i, (_, t) in enumerate(pts)]
             hi = [max(t) * 1e3 - med[i] for i, (_, t) in enumerate(pts)]
             left.errorbar(ms, med, yerr=[lo, hi], fmt=style, capsize=2,
-                          label=f"N = {n}" + ("" if bp else ", all pairs"))
+                          label=f"N = {n}{tag}")
     left.set_xscale("log")
     left.set_yscale("log")
     left.set_xlabel("M obstacles")
@@ -67,7 +69,7 @@ def main(argv):
 
     for threads, style in ((1, "-o"), (2, "-s")):
         pts = sorted((k[0], v) for k, v in runs.items()
-                     if k[1] == 1000 and k[2] == threads and k[3] == 1)
+                     if k[1] == 1000 and k[2] == threads and k[3] == 1 and k[4] == 1)
         if not pts:
             continue
         ns = [n for n, _ in pts]
@@ -80,7 +82,7 @@ def main(argv):
     right.set_title("throughput vs N (broadphase)")
     right.grid(True, which="both", alpha=0.3)
     right.legend(fontsize=8)
-    fig.suptitle("iapf Simulator<double>::step, 1 body per (50 m)^3, metrics on", fontsize=10)
+    fig.suptitle("iapf Simulator<double>::step, 1 body per (50 m)^3", fontsize=10)
     fig.tight_layout()
     fig.savefig(argv[1], dpi=110)
     print(f"plot_scaling.py: wrote {argv[1]}")

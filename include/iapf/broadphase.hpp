@@ -35,13 +35,16 @@ class Broadphase {
     cell_ = obstacle_cell;
     grid_.reserve(n);
     moving_ = moving;
-    any_moving_ = std::find(moving.begin(), moving.end(), char(1)) != moving.end();
+    moving_ids_.clear();
+    for (std::size_t o = 0; o < moving.size(); ++o)
+      if (moving[o]) moving_ids_.push_back(static_cast<std::uint32_t>(o));
+    any_moving_ = !moving_ids_.empty();
     const std::size_t m = obstacles.size();
     const std::size_t moving_count =
         static_cast<std::size_t>(std::count(moving.begin(), moving.end(), char(1)));
     static_tree_.reserve(m);
     // Moving boxes are re-listed every step: room for the most columns each can ever cover.
-    moving_tree_.reserve(m, BoxGrid<S>::kMaxColumns * moving_count + 16);
+    moving_tree_.reserve(moving_count, BoxGrid<S>::kMaxColumns * moving_count + 16);
     static_tree_.build(
         m, [&](std::size_t o) { return moving_[o] ? Box3<S>() : bounding_box(obstacles[o]); },
         cell_);
@@ -51,9 +54,10 @@ class Broadphase {
   /// Rebuilds the moving obstacles' tree from their current positions.
   void update_obstacles(Span<const Obstacle<S>> obstacles) {
     if (!any_moving_) return;
+    // Over the moving ones only (ids 0..k-1 of moving_ids_): O(moving) per step, not O(m).
     moving_tree_.build(
-        obstacles.size(),
-        [&](std::size_t o) { return moving_[o] ? bounding_box(obstacles[o]) : Box3<S>(); }, cell_);
+        moving_ids_.size(), [&](std::size_t k) { return bounding_box(obstacles[moving_ids_[k]]); },
+        cell_);
   }
 
   /// Rebuilds the UAV grid from the current positions, cells of side `cell` [m].
@@ -69,7 +73,8 @@ class Broadphase {
     const S r = radius + detail::query_slack(radius, p.cwiseAbs().maxCoeff());
     const auto push = [&](std::size_t o) { out.push_back(static_cast<std::uint32_t>(o)); };
     static_tree_.for_each_within(p, r, push);
-    if (any_moving_) moving_tree_.for_each_within(p, r, push);
+    if (any_moving_)
+      moving_tree_.for_each_within(p, r, [&](std::size_t k) { out.push_back(moving_ids_[k]); });
     std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   }
 
@@ -219,6 +224,7 @@ class Broadphase {
   BoxGrid<S> static_tree_, moving_tree_;
   S cell_ = S(40);
   std::vector<char> moving_;
+  std::vector<std::uint32_t> moving_ids_;  ///< indices of the moving obstacles, increasing
   bool any_moving_ = false;
 };
 

@@ -82,7 +82,11 @@ class Simulator {
     outputs_.resize(n);
     obstacles_.resize(m);
     moving_.resize(m);
-    for (std::size_t o = 0; o < m; ++o) moving_[o] = sc_.obstacles[o].moving ? 1 : 0;
+    for (std::size_t o = 0; o < m; ++o) {
+      moving_[o] = sc_.obstacles[o].moving ? 1 : 0;
+      if (moving_[o]) moving_ids_.push_back(static_cast<std::uint32_t>(o));
+    }
+    moving_chunks_ = (moving_ids_.size() + kObstacleChunk - 1) / kObstacleChunk;
 
     pool_ = std::make_unique<ThreadPool>(options_.threads);
     scratch_.resize(pool_->size());
@@ -127,16 +131,16 @@ class Simulator {
   void step() noexcept {
     ++steps_;
     time_ = static_cast<S>(steps_) * sc_.dt;  // no drift from repeated addition
-    run_chunks(uav_chunks_ + obstacle_chunks_, [this](std::size_t c, unsigned) {
+    run_chunks(uav_chunks_ + moving_chunks_, [this](std::size_t c, unsigned) {
       if (c < uav_chunks_) {
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
         for (std::size_t k = c * kUavChunk; k < end; ++k)
           next_[k] = integrate(states_[k], outputs_[k].acceleration, sc_.dt, sc_.dynamics);
-      } else {
+      } else {  // only the moving obstacles change (static ones: at() is constant)
         const std::size_t b = c - uav_chunks_;
-        const std::size_t end = chunk_end(b, kObstacleChunk, obstacles_.size());
-        for (std::size_t o = b * kObstacleChunk; o < end; ++o)
-          obstacles_[o] = sc_.obstacles[o].at(time_);
+        const std::size_t end = chunk_end(b, kObstacleChunk, moving_ids_.size());
+        for (std::size_t k = b * kObstacleChunk; k < end; ++k)
+          obstacles_[moving_ids_[k]] = sc_.obstacles[moving_ids_[k]].at(time_);
       }
     });
     states_.swap(next_);
@@ -405,6 +409,8 @@ class Simulator {
   std::vector<ControlOutput<S>> outputs_;
   std::vector<Obstacle<S>> obstacles_;
   std::vector<char> moving_;
+  std::vector<std::uint32_t> moving_ids_;  ///< indices of the moving obstacles, increasing
+  std::size_t moving_chunks_ = 0;
   S reach_ = S(0), range_ = S(0), max_step_ = S(0);
   std::unique_ptr<ThreadPool> pool_;
   std::vector<Scratch> scratch_;
