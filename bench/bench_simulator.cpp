@@ -8,18 +8,20 @@
 // m), vertical cylinder (R 5 m, H = L, on the ground), hemisphere (R 10 m, on the ground); one in
 // eight is a sphere moving at 5 m/s. UAVs start >= 6 m apart; start and target (200 m along +x) are
 // >= 5 m from every obstacle surface. Each UAV is linked to its ring neighbours i +- 1, i +- 2
-// (a_ij = 2, d_uij = the start distance); the diamond's controller (A4) and dynamics (dt 0.05 s,
-// v_max 10 m/s).
-// Arguments: N, M, threads (1, or 2 = both cores here) and broadphase (1: UAV and obstacle column
-// grids, 0: the all-pairs reference, O(N^2 + N M)). One iteration = one step of N UAVs, so
-// agent-steps/s = N / wall time per iteration (bench_report.py). metrics: 1 = formation metrics
-// on (the CLI's default: every obstacle's closest approach is tracked, O(M) per step), 0 = off.
+// (a_ij = 2, d_uij = the start distance; given as edges); the diamond's controller (A4) and
+// dynamics (dt 0.05 s, v_max 10 m/s). Arguments: N, M, threads (1, or 2 = both cores here) and
+// broadphase (1: UAV and obstacle column grids, 0: the all-pairs reference, O(N^2 + N M)). One
+// iteration = one step of N UAVs, so agent-steps/s = N / wall time per iteration (bench_report.py).
+// metrics: 1 = formation metrics on (the CLI's default: every obstacle's closest approach is
+// tracked, O(M) per step), 0 = off.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <exception>
 #include <iapf/simulator.hpp>
 #include <memory>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -118,16 +120,16 @@ iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m, bool metrics = tru
     spec.target = p + Vec3<S>(200, 0, 0);
     sc.uavs.push_back(spec);
   }
-  const auto ni = static_cast<Eigen::Index>(n);
-  sc.adjacency = iapf::MatrixX<S>::Zero(ni, ni);
+  // The ring graph as edges (each undirected link once): a dense 10 000 x 10 000 matrix would
+  // cost 800 MB and seconds of set-up. Same graph, same run as the matrix form (tested).
+  std::set<std::pair<std::size_t, std::size_t>> links;
   if (n > 1)
-    for (Eigen::Index i = 0; i < ni; ++i)
-      for (Eigen::Index s : {1, 2}) {
-        const Eigen::Index j = (i + s) % ni;
-        if (j == i) continue;
-        sc.adjacency(i, j) = 2;
-        sc.adjacency(j, i) = 2;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t s : {1, 2}) {
+        const std::size_t j = (i + s) % n;
+        if (j != i) links.insert({i < j ? i : j, i < j ? j : i});
       }
+  for (const auto& [i, j] : links) sc.edges.push_back({i, j, S(2), std::nullopt});
   return sc;
 }
 
@@ -143,8 +145,8 @@ void simulator_step(benchmark::State& state) {
   static std::unique_ptr<iapf::Simulator<S>> sim;
   static std::string key;
   const std::string name = std::to_string(n) + "/" + std::to_string(m) + "/" +
-                           std::to_string(options.threads) + "/" + std::to_string(state.range(3)) + "/" +
-                           std::to_string(state.range(4));
+                           std::to_string(options.threads) + "/" + std::to_string(state.range(3)) +
+                           "/" + std::to_string(state.range(4));
   if (key != name) {
     sim.reset();
     key.clear();
