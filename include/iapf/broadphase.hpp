@@ -1,6 +1,6 @@
 // Broadphase and neighbour search of the simulator: which obstacles can act on a UAV (within
 // d_omax of its surface, Eq. 16), which UAVs it senses (N_bar_i(t) of Eq. 27), and the exact
-// nearest-body queries behind the run metrics. UAVs live in a hashed grid rebuilt every step
+// nearest-body queries behind the run metrics. UAVs live in a column grid rebuilt every step
 // (spatial_grid.hpp); obstacles in two column grids of boxes (box_grid.hpp): the static ones built
 // once, the moving ones rebuilt every step from their current boxes.
 //
@@ -28,7 +28,7 @@ namespace iapf {
 template <class S>
 class Broadphase {
  public:
-  /// n UAVs, m obstacles, `moving[o]` true for the obstacles that move. Builds the static tree.
+  /// n UAVs, m obstacles, `moving[o]` true for the obstacles that move. Builds the static grid.
   /// `obstacle_cell` [m]: column side of the obstacle grids, about twice the usual query radius.
   void reset(std::size_t n, Span<const Obstacle<S>> obstacles, const std::vector<char>& moving,
              S obstacle_cell = S(40)) {
@@ -42,25 +42,25 @@ class Broadphase {
     const std::size_t m = obstacles.size();
     const std::size_t moving_count =
         static_cast<std::size_t>(std::count(moving.begin(), moving.end(), char(1)));
-    static_tree_.reserve(m);
+    static_grid_.reserve(m);
     // Moving boxes are re-listed every step: room for the most columns each can ever cover.
-    moving_tree_.reserve(moving_count, BoxGrid<S>::kMaxColumns * moving_count + 16);
-    static_tree_.build(
+    moving_grid_.reserve(moving_count, BoxGrid<S>::kMaxColumns * moving_count + 16);
+    static_grid_.build(
         m, [&](std::size_t o) { return moving_[o] ? Box3<S>() : bounding_box(obstacles[o]); },
         cell_);
     update_obstacles(obstacles);
   }
 
-  /// Rebuilds the moving obstacles' tree from their current positions.
+  /// Re-lists the moving obstacles from their current positions.
   void update_obstacles(Span<const Obstacle<S>> obstacles) {
     if (!any_moving_) return;
     // Over the moving ones only (ids 0..k-1 of moving_ids_): O(moving) per step, not O(m).
-    moving_tree_.build(
+    moving_grid_.build(
         moving_ids_.size(), [&](std::size_t k) { return bounding_box(obstacles[moving_ids_[k]]); },
         cell_);
   }
 
-  /// Rebuilds the UAV grid from the current positions, cells of side `cell` [m].
+  /// Rebuilds the UAV grid from the current positions, columns of side `cell` [m].
   void update_uavs(Span<const AgentState<S>> states, S cell) {
     grid_.build(
         states.size(), [&](std::size_t i) -> const Vec3<S>& { return states[i].position; }, cell);
@@ -72,9 +72,9 @@ class Broadphase {
     const std::size_t first = out.size();
     const S r = radius + detail::query_slack(radius, p.cwiseAbs().maxCoeff());
     const auto push = [&](std::size_t o) { out.push_back(static_cast<std::uint32_t>(o)); };
-    static_tree_.for_each_within(p, r, push);
+    static_grid_.for_each_within(p, r, push);
     if (any_moving_)
-      moving_tree_.for_each_within(p, r, [&](std::size_t k) { out.push_back(moving_ids_[k]); });
+      moving_grid_.for_each_within(p, r, [&](std::size_t k) { out.push_back(moving_ids_[k]); });
     std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   }
 
@@ -178,8 +178,8 @@ class Broadphase {
   Nearest<S> nearest_obstacle(const Vec3<S>& p, Span<const Obstacle<S>> obstacles, S hint,
                               std::vector<std::uint32_t>& scratch) const {
     if (obstacles.empty() || !detail::all_finite(p)) return {};
-    Box3<S> all = static_tree_.bounds();
-    if (any_moving_) all.extend(moving_tree_.bounds());
+    Box3<S> all = static_grid_.bounds();
+    if (any_moving_) all.extend(moving_grid_.bounds());
     S r = hint > S(0) && hint < std::numeric_limits<S>::max() ? hint : S(0.5) * cell_;
     for (;;) {
       scratch.clear();
@@ -221,7 +221,7 @@ class Broadphase {
   }
 
   PointGrid<S> grid_;
-  BoxGrid<S> static_tree_, moving_tree_;
+  BoxGrid<S> static_grid_, moving_grid_;
   S cell_ = S(40);
   std::vector<char> moving_;
   std::vector<std::uint32_t> moving_ids_;  ///< indices of the moving obstacles, increasing

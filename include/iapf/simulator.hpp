@@ -119,7 +119,8 @@ class Simulator {
     uav_obstacle_nearest_.assign(per_obstacle_ ? 0 : n, Nearest<S>());
     for (std::size_t o = 0; o < m; ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
     if (options_.broadphase)
-      broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_);
+      // Obstacle columns twice the control reach: a range query reads 2 x 2 or 3 x 3 columns.
+      broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_, S(2) * reach_);
     stats_ = RunStatistics<S>(n, sc_.stop.arrival_tolerance, sc_.stop.arrival_speed);
     metrics_ = FormationMetrics<S>(sc_);
     compute_controls();
