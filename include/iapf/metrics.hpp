@@ -168,12 +168,22 @@ struct LyapunovTerms {
 
 namespace detail {
 
-/// lyapunov_terms() over any graph form: `for_links(i, f)` calls f(j, a_ij, d_uij) for every
-/// j != i with a_ij > 0, in ascending j.
-template <class S, class ForLinks>
+/// for_obstacles of lyapunov_terms(): no culling.
+template <class S>
+inline auto every_obstacle(Span<const Obstacle<S>> obstacles) noexcept {
+  return [obstacles](std::size_t, const auto& f) {
+    for (const Obstacle<S>& o : obstacles) f(o);
+  };
+}
+
+/// lyapunov_terms() over any graph form and any obstacle culling: `for_links(i, f)` calls
+/// f(j, a_ij, d_uij) for every j != i with a_ij > 0, in ascending j; `for_obstacles(i, f)` calls
+/// f(obstacle) for (at least) every obstacle within d_omax of UAV i, in scenario order (the
+/// others contribute exactly 0).
+template <class S, class ForLinks, class ForObstacles>
 LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
                                 Span<const Vec3<S>> offsets, Span<const Vec3<S>> expected_velocity,
-                                ForLinks&& for_links, Span<const Obstacle<S>> obstacles,
+                                ForLinks&& for_links, ForObstacles&& for_obstacles,
                                 const ControllerParams<S>& p) noexcept {
   LyapunovTerms<S> v;
   const std::size_t n = states.size();
@@ -190,15 +200,15 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
     v.kinetic += S(0.5) * vh.squaredNorm();
     const Vec3<S> xs = states[i].position / l;
     const Vec3<S> ts = targets[i] / l;
-    for (const Obstacle<S>& o : obstacles) {
+    for_obstacles(i, [&](const Obstacle<S>& o) {
       const SurfacePoint<S> sp = closest_surface_point(o, states[i].position);
       const S d = sp.signed_distance / l;
-      if (d > rep.d_max) continue;
+      if (d > rep.d_max) return;
       const S theta = planning_angle(xs, ts, Vec3<S>(o.geometric_centre() / l));
       const S beta =
           repulsive_gain(theta, o.speed() / p.scales.velocity_unit, d, rep, p.scales.exponent_cap);
       v.repulsive += g3 * repulsive_potential(d, (xs - ts).norm(), beta, rep);
-    }
+    });
     for_links(i, [&](std::size_t j, S a_ij, S d_ij) {
       const Vec3<S> xh_ij = (states[i].position - offsets[i]) - (states[j].position - offsets[j]);
       v.consensus += S(0.25) * p.gains.gamma1 * a_ij * xh_ij.squaredNorm();
@@ -232,7 +242,7 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
           f(j, adjacency(ii, jj), expected_distance(ii, jj));
         }
       },
-      obstacles, p);
+      detail::every_obstacle(obstacles), p);
 }
 
 /// With the graph as link lists (graph_links()): O(n m + e) instead of O(n m + n^2).
@@ -249,7 +259,7 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
         for (const auto& l : graph.links(i))
           if (l.j < n) f(l.j, l.weight, l.expected_distance);
       },
-      obstacles, p);
+      detail::every_obstacle(obstacles), p);
 }
 
 namespace detail {

@@ -74,9 +74,13 @@ class Simulator {
     }
     states_.resize(n);
     targets_.resize(n);
+    offsets_.resize(n);
+    expected_velocity_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       states_[k] = sc_.uavs[k].start;
       targets_[k] = sc_.uavs[k].target;
+      offsets_[k] = sc_.uavs[k].formation_offset;
+      expected_velocity_[k] = sc_.uavs[k].expected_velocity;
     }
     next_.resize(n);
     outputs_.resize(n);
@@ -185,54 +189,27 @@ class Simulator {
     const Span<const AgentState<S>> states(states_.data(), states_.size());
     const Span<const Obstacle<S>> obstacles(obstacles_.data(), obstacles_.size());
     if (!options_.broadphase) return metrics_.lyapunov(states, obstacles);
-    LyapunovTerms<S> v;
-    const ControllerParams<S>& p = sc_.controller;
-    const S l = p.scales.length_unit;
-    RepulsiveParams<S> rep = p.repulsive;
-    rep.d_min /= l;
-    rep.d_max /= l;
-    InterUavParams<S> iu = p.inter_uav;
-    iu.d_min /= l;
-    iu.d_max /= l;
-    const S g3 = p.gains.gamma3;
-    const S reach = p.repulsive.d_max;  // [m]: A4's d_omax whatever the algorithm
-    const bool cull = std::isfinite(reach);
-    for (std::size_t i = 0; i < states_.size(); ++i) {
-      const Vec3<S> vh = states_[i].velocity - sc_.uavs[i].expected_velocity;
-      v.kinetic += S(0.5) * vh.squaredNorm();
-      const Vec3<S> xs = states_[i].position / l;
-      const Vec3<S> ts = targets_[i] / l;
-      const auto repulse = [&](const Obstacle<S>& o) {
-        const SurfacePoint<S> sp = closest_surface_point(o, states_[i].position);
-        const S d = sp.signed_distance / l;
-        if (d > rep.d_max) return;
-        const S theta = planning_angle(xs, ts, Vec3<S>(o.geometric_centre() / l));
-        const S beta = repulsive_gain(theta, o.speed() / p.scales.velocity_unit, d, rep,
-                                      p.scales.exponent_cap);
-        v.repulsive += g3 * repulsive_potential(d, (xs - ts).norm(), beta, rep);
-      };
-      if (cull && detail::all_finite(states_[i].position)) {
-        lyapunov_ids_.clear();
-        broadphase_.obstacles_near(states_[i].position, reach, lyapunov_ids_);
-        for (std::uint32_t o : lyapunov_ids_) repulse(obstacles_[o]);
-      } else {  // a non-finite position (NaN terms) or an unbounded reach: every obstacle
-        for (const Obstacle<S>& o : obstacles_) repulse(o);
-      }
+    const S reach = sc_.controller.repulsive.d_max;  // [m]: A4's d_omax whatever the algorithm
+    const auto for_links = [this](std::size_t i, const auto& f) {
       for (const Link<S>& link : controllers_[i].setup().links) {
         const std::size_t j = static_cast<std::size_t>(link.neighbour - 1);
-        if (j == i || !(link.weight > S(0))) continue;
-        const Vec3<S> xh_ij = (states_[i].position - sc_.uavs[i].formation_offset) -
-                              (states_[j].position - sc_.uavs[j].formation_offset);
-        v.consensus += S(0.25) * p.gains.gamma1 * link.weight * xh_ij.squaredNorm();
-        const S d = (states_[i].position - states_[j].position).norm() / l;
-        const S dij = link.expected_distance / l;
-        const S rho = inter_uav_rho(d, dij);
-        const S gain = d > dij ? inter_uav_attraction_gain(rho, p.scales.exponent_cap)
-                               : inter_uav_repulsion_gain(rho, p.scales.exponent_cap);
-        v.inter_uav += S(0.5) * g3 * inter_uav_potential(d, link.weight, dij, gain, iu);
+        if (j != i && link.weight > S(0)) f(j, link.weight, link.expected_distance);
       }
-    }
-    return v;
+    };
+    const auto for_obstacles = [&](std::size_t i, const auto& f) {
+      if (!std::isfinite(reach) || !detail::all_finite(states_[i].position)) {
+        for (const Obstacle<S>& o : obstacles_) f(o);  // NaN terms, or an unbounded reach
+        return;
+      }
+      lyapunov_ids_.clear();
+      broadphase_.obstacles_near(states_[i].position, reach, lyapunov_ids_);
+      for (std::uint32_t o : lyapunov_ids_) f(obstacles_[o]);
+    };
+    return detail::lyapunov_terms(
+        states, Span<const Vec3<S>>(targets_.data(), targets_.size()),
+        Span<const Vec3<S>>(offsets_.data(), offsets_.size()),
+        Span<const Vec3<S>>(expected_velocity_.data(), expected_velocity_.size()), for_links,
+        for_obstacles, sc_.controller);
   }
 
   /// True when the run should end: duration reached, or every UAV arrived (if so configured).
@@ -406,7 +383,7 @@ class Simulator {
   SimulatorOptions options_;
   std::vector<Controller<S>> controllers_;
   std::vector<AgentState<S>> states_, next_;
-  std::vector<Vec3<S>> targets_;
+  std::vector<Vec3<S>> targets_, offsets_, expected_velocity_;
   std::vector<ControlOutput<S>> outputs_;
   std::vector<Obstacle<S>> obstacles_;
   std::vector<char> moving_;

@@ -27,6 +27,18 @@ void* operator new[](std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+// The nothrow forms too (std::stable_sort's temporary buffer uses them): otherwise the library's
+// own operator new would pair with our free-based delete.
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_news;
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_news;
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
@@ -118,7 +130,7 @@ iapf::Scenario<S> swarm() {
 template <class S>
 bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend,
            iapf::SurfacePointRule rule, iapf::Algorithm algorithm,
-           iapf::SimulatorOptions options = {}) {
+           iapf::SimulatorOptions options = {}, int steps = 2000) {
   sc.controller.distance_backend = backend;
   sc.controller.surface_point = rule;
   sc.controller.algorithm = algorithm;
@@ -126,7 +138,7 @@ bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend
   const long before = g_news.load();
   Eigen::internal::set_is_malloc_allowed(false);
   long repulsive_steps = 0;
-  for (int k = 0; k < 2000; ++k) {  // 100 s past the obstacles
+  for (int k = 0; k < steps; ++k) {  // the diamond: 100 s, past the obstacles
     sim.step();
     for (const auto& out : sim.outputs()) repulsive_steps += out.repulsive.isZero() ? 0 : 1;
   }
@@ -136,10 +148,10 @@ bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend
     return false;
   }
   const long allocations = g_news.load() - before;
-  std::printf("%-52s %s, %u thread(s), %s: %ld allocations in 2000 simulator steps\n", name,
+  std::printf("%-52s %s, %u thread(s), %s: %ld allocations in %d simulator steps\n", name,
               iapf::to_string(algorithm), sim.threads(),
-              options.broadphase ? "broadphase" : "all pairs", allocations);
-  return allocations == 0 && sim.step_count() == 2000;
+              options.broadphase ? "broadphase" : "all pairs", allocations, steps);
+  return allocations == 0 && sim.step_count() == static_cast<std::size_t>(steps);
 }
 
 }  // namespace
@@ -164,14 +176,16 @@ int main() {
   ok &= check<double>("diamond, all pairs, 2 threads", diamond<double>(),
                       iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
                       iapf::Algorithm::iapf_consensus, {2, false});
-  // 300 UAVs: 5 parallel work items per pass, so the thread pool really dispatches.
+  // 300 UAVs: 5 parallel work items per pass, so the thread pool really dispatches. 400 steps
+  // (20 s) take the swarm into the obstacle field and keep the run short under ASan.
+  constexpr int kSwarmSteps = 400;
   for (unsigned threads : {1u, 3u})
     ok &= check<double>("swarm of 300, double, closed form", swarm<double>(),
                         iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
-                        iapf::Algorithm::iapf_consensus, {threads, true});
+                        iapf::Algorithm::iapf_consensus, {threads, true}, kSwarmSteps);
   ok &= check<float>("swarm of 300, float, closed form", swarm<float>(),
                      iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
-                     iapf::Algorithm::iapf_consensus, {2, true});
+                     iapf::Algorithm::iapf_consensus, {2, true}, kSwarmSteps);
   // The counter itself must see allocations, or the check above proves nothing.
   const long before = g_news.load();
   {
