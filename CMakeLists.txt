@@ -31,7 +31,7 @@ option(IAPF_BUILD_TESTS "Build the unit tests and the install/consumer test" ${I
 option(IAPF_BUILD_CLI "Build the iapf_sim command-line simulator (needs yaml-cpp)" ${IAPF_IS_TOP_LEVEL})
 option(IAPF_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(IAPF_SANITIZE "Build our own targets (tests, CLI, bench) with ASan + UBSan" OFF)
-option(IAPF_WERROR "Treat warnings as errors on our own targets (never on iapf::iapf)" ON)
+option(IAPF_WERROR "Treat warnings as errors on our own targets (never on the iapf:: targets)" ON)
 set(IAPF_INSTALL_CMAKEDIR "lib/cmake/iapf" CACHE STRING
     "Where iapfConfig.cmake is installed, relative to the install prefix")
 
@@ -49,19 +49,40 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)  # target `fcl` (no namespace); brings ccd (and octomap) itself
-find_package(Threads REQUIRED)  # the Simulator's thread pool (thread_pool.hpp)
+find_package(Threads REQUIRED)  # the Simulator's thread pool (sim/thread_pool.hpp)
 
 # ---------------------------------------------------------------------------------------------
 # The library: header-only, so everything here is a usage requirement of consumers. Only what a
-# consumer truly needs goes on it: include path, C++17, Eigen and FCL. No warnings, no -O, no
-# sanitizers, no definitions.
-add_library(iapf INTERFACE)
-add_library(iapf::iapf ALIAS iapf)
-target_include_directories(iapf INTERFACE
+# consumer truly needs goes on it: include path, C++17 and the dependencies of its layer. No
+# warnings, no -O, no sanitizers, no definitions. Three layers, as the header folders show:
+#   iapf::core  include/iapf/*.hpp, fields/  Eigen only (what an autopilot links)
+#   iapf::fcl   include/iapf/fcl/            + FCL: the FCL distance backend
+#   iapf::sim   include/iapf/sim/            + Threads: scenario, simulator, broadphase, metrics
+#   iapf::iapf  all of them (include/iapf/all.hpp)
+# Every target exposes the one include/ directory; which headers a user may include is what the
+# target promises (tests/boundary checks that core headers need neither FCL nor threads).
+add_library(iapf_core INTERFACE)
+add_library(iapf::core ALIAS iapf_core)
+set_target_properties(iapf_core PROPERTIES EXPORT_NAME core)
+target_include_directories(iapf_core INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(iapf INTERFACE cxx_std_17)
-target_link_libraries(iapf INTERFACE Eigen3::Eigen fcl Threads::Threads)
+target_compile_features(iapf_core INTERFACE cxx_std_17)
+target_link_libraries(iapf_core INTERFACE Eigen3::Eigen)
+
+add_library(iapf_fcl INTERFACE)
+add_library(iapf::fcl ALIAS iapf_fcl)
+set_target_properties(iapf_fcl PROPERTIES EXPORT_NAME fcl)
+target_link_libraries(iapf_fcl INTERFACE iapf_core fcl)
+
+add_library(iapf_simulation INTERFACE)
+add_library(iapf::sim ALIAS iapf_simulation)
+set_target_properties(iapf_simulation PROPERTIES EXPORT_NAME sim)
+target_link_libraries(iapf_simulation INTERFACE iapf_fcl Threads::Threads)
+
+add_library(iapf INTERFACE)
+add_library(iapf::iapf ALIAS iapf)
+target_link_libraries(iapf INTERFACE iapf_simulation)
 
 # ---------------------------------------------------------------------------------------------
 # Flags for the targets we build ourselves (tests, CLI, bench). Call on each such target.
@@ -125,14 +146,18 @@ endif()
 if(IAPF_INSTALL)
   include(CMakePackageConfigHelpers)
 
-  install(TARGETS iapf EXPORT iapfTargets)
+  install(TARGETS iapf_core EXPORT iapfCoreTargets)
+  install(TARGETS iapf_fcl EXPORT iapfFclTargets)
+  install(TARGETS iapf_simulation iapf EXPORT iapfSimTargets)
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/iapf"
           DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"
           FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.hxx" PATTERN "*.ipp")
-  install(EXPORT iapfTargets
-          NAMESPACE iapf::
-          FILE iapfTargets.cmake
-          DESTINATION "${IAPF_INSTALL_CMAKEDIR}")
+  foreach(_set Core Fcl Sim)
+    install(EXPORT iapf${_set}Targets
+            NAMESPACE iapf::
+            FILE iapf${_set}Targets.cmake
+            DESTINATION "${IAPF_INSTALL_CMAKEDIR}")
+  endforeach()
 
   configure_package_config_file(
     "${PROJECT_SOURCE_DIR}/cmake/iapfConfig.cmake.in"

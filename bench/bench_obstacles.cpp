@@ -49,17 +49,6 @@ Obstacle<S> table1_obstacle(ObstacleShape shape) {
   return o;
 }
 
-const char* name(ObstacleShape s) {
-  switch (s) {
-    case ObstacleShape::sphere:
-      return "sphere";
-    case ObstacleShape::cylinder:
-      return "cylinder";
-    case ObstacleShape::hemisphere:
-      return "hemisphere";
-  }
-  return "?";
-}
 
 /// Seeded points 0.5 m to 20 m outside the surface (rejection sampling in double, then cast).
 template <class S>
@@ -154,7 +143,7 @@ void plain_fcl(benchmark::State& state, ObstacleShape shape) {
 const bool registered = [] {
   for (ObstacleShape s :
        {ObstacleShape::sphere, ObstacleShape::cylinder, ObstacleShape::hemisphere}) {
-    const std::string n = name(s);
+    const std::string n = iapf::to_string(s);
     benchmark::RegisterBenchmark(("distance/closed_form/double/" + n).c_str(), closed_form<double>,
                                  s);
     benchmark::RegisterBenchmark(("distance/closed_form/float/" + n).c_str(), closed_form<float>,

@@ -18,7 +18,7 @@
 
 #include <cmath>
 #include <exception>
-#include <iapf/simulator.hpp>
+#include <iapf/sim/simulator.hpp>
 #include <memory>
 #include <optional>
 #include <set>
@@ -80,13 +80,16 @@ iapf::Scenario<S> make_scenario(std::size_t n, std::size_t m, bool metrics = tru
   // the obstacles near each point only: the set-up of N = M = 10000 would otherwise take minutes).
   std::vector<iapf::Obstacle<S>> at0(m);
   for (std::size_t o = 0; o < m; ++o) at0[o] = sc.obstacles[o].at(0);
-  iapf::BoxTree<S> tree;
+  iapf::BoxGrid<S> tree;
   tree.reserve(m);
-  tree.build(m, [&](std::size_t o) {
-    iapf::Box3<S> b = iapf::bounding_box(at0[o]);
-    if (sc.obstacles[o].moving) b.extend(iapf::bounding_box(sc.obstacles[o].at(1e9)));
-    return b;  // a moving sphere's box also covers its end point
-  });
+  tree.build(
+      m,
+      [&](std::size_t o) {
+        iapf::Box3<S> b = iapf::bounding_box(at0[o]);
+        if (sc.obstacles[o].moving) b.extend(iapf::bounding_box(sc.obstacles[o].at(1e9)));
+        return b;  // a moving sphere's box also covers its end point
+      },
+      S(50));
   const auto clear = [&](const Vec3<S>& p) {
     bool ok = true;
     tree.for_each_within(p, 5, [&](std::size_t o) {

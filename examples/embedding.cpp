@@ -1,6 +1,7 @@
 // Embedding iapf in flight software: one UAV computes its own control input at a fixed rate from
 // its own state, what its neighbours sent and what it senses. Built by the install test against
-// an installed iapf (find_package(iapf) + iapf::iapf) and shown in README.md.
+// an installed iapf (find_package(iapf COMPONENTS core) + iapf::core: Eigen only) and shown
+// verbatim in README.md (tests/readme_snippet.py checks that they are the same).
 #include <array>
 #include <cstdio>
 #include <iapf/iapf.hpp>

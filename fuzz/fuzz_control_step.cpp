@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "iapf/controller.hpp"
+#include "iapf/fcl/distance.hpp"
 
 namespace {
 
@@ -74,7 +75,8 @@ void run(Bytes& b) {
   p.inter_uav.inner_region = modes & 2 ? iapf::InnerRegion::zero : iapf::InnerRegion::barrier;
   p.surface_point =
       modes & 4 ? iapf::SurfacePointRule::closest_point : iapf::SurfacePointRule::centre_line;
-  p.distance_backend = modes & 8 ? iapf::DistanceBackend::closed_form : iapf::DistanceBackend::fcl;
+  const iapf::SelectableDistance distance{modes & 8 ? iapf::DistanceBackend::closed_form
+                                                    : iapf::DistanceBackend::fcl};
   p.classic.attractive_gain = S(b.in(1e-3, 1e2));
   p.classic.repulsive_gain = S(b.in(1e-3, 1e3));
   p.classic.influence_distance = S(b.in(1e-2, 1e3));
@@ -97,7 +99,7 @@ void run(Bytes& b) {
   for (int k = 0; k < links; ++k)
     u.links.push_back({1 + b.byte() % 8, S(b.in(1e-3, 1e2)), S(b.in(1e-3, 1e4))});
   if (!iapf::Controller<S>::validate(p, u).empty()) return;  // only valid configurations
-  const iapf::Controller<S> ctl(p, u);
+  const iapf::Controller<S, iapf::SelectableDistance> ctl(p, u, distance);
 
   std::vector<iapf::Obstacle<S>> obstacles(b.byte() % 5);
   for (auto& o : obstacles) {

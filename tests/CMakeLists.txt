@@ -2,10 +2,16 @@ find_package(Catch2 REQUIRED)  # 2.x: Catch2::Catch2, and Catch.cmake on CMAKE_M
 include(Catch)
 
 # ---------------------------------------------------------------------------------------------
-# Unit tests: one executable, one ctest case per TEST_CASE. Other engineers add test_*.cpp files;
-# CONFIGURE_DEPENDS re-globs on every build.
-file(GLOB IAPF_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
-list(SORT IAPF_TEST_SOURCES)
+# Unit tests, laid out like the headers: tests/test_X.cpp and tests/fields/ test include/iapf/X.hpp
+# and fields/ (iapf::core), tests/fcl/ and tests/sim/ the other two layers. Two executables, so
+# that the core's tests link iapf::core alone (Eigen) and build wherever the core does (the ARM
+# cross-build too); one ctest case per TEST_CASE. CONFIGURE_DEPENDS re-globs on every build.
+file(GLOB IAPF_CORE_TEST_SOURCES CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/fields/test_*.cpp")
+file(GLOB IAPF_SIM_TEST_SOURCES CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/fcl/test_*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/sim/test_*.cpp")
+list(SORT IAPF_CORE_TEST_SOURCES)
+list(SORT IAPF_SIM_TEST_SOURCES)
 
 # Catch2's runner is the biggest translation unit and none of our code: compile it once, quickly
 # (-O0 -g0) and without sanitizers, whatever the build type. That saves ~2 min of CPU per ASan
@@ -17,15 +23,41 @@ if(NOT MSVC)
   target_compile_options(iapf_catch_main PRIVATE -O0 -g0)
 endif()
 
-add_executable(iapf_tests $<TARGET_OBJECTS:iapf_catch_main> ${IAPF_TEST_SOURCES})
-target_link_libraries(iapf_tests PRIVATE iapf::iapf Catch2::Catch2)
-iapf_configure_own_target(iapf_tests)
-target_compile_definitions(iapf_tests PRIVATE
-  IAPF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # e.g. to load scenarios/*.yaml fixtures
 # --warn NoTests: a ctest case whose spec matches no TEST_CASE fails instead of passing silently.
 # That happens when a TEST_CASE name contains ';' (CMake's list separator: Catch2 2.x's discovery
 # splits the name in two, and neither half matches). Use ',' or ' - ' in names instead.
-catch_discover_tests(iapf_tests EXTRA_ARGS --warn NoTests)
+foreach(_layer core sim)
+  string(TOUPPER "${_layer}" _LAYER)
+  add_executable(iapf_${_layer}_tests $<TARGET_OBJECTS:iapf_catch_main>
+                 ${IAPF_${_LAYER}_TEST_SOURCES})
+  target_include_directories(iapf_${_layer}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  iapf_configure_own_target(iapf_${_layer}_tests)
+  target_compile_definitions(iapf_${_layer}_tests PRIVATE
+    IAPF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # e.g. to load scenarios/*.yaml fixtures
+  catch_discover_tests(iapf_${_layer}_tests EXTRA_ARGS --warn NoTests
+                       PROPERTIES LABELS ${_layer})
+endforeach()
+target_link_libraries(iapf_core_tests PRIVATE iapf::core Catch2::Catch2)
+target_link_libraries(iapf_sim_tests PRIVATE iapf::iapf Catch2::Catch2)
+
+# ---------------------------------------------------------------------------------------------
+# The core's boundary (label "boundary"): every header of iapf::core compiles alone with Eigen only
+# and reaches no FCL or threading header (tests/boundary/core_header.cmake). Needs a GCC/Clang-style
+# driver. The list is the folder itself, so a new core header is covered the day it is added.
+if(NOT MSVC)
+  file(GLOB _iapf_core_headers CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}/include"
+       "${PROJECT_SOURCE_DIR}/include/iapf/*.hpp" "${PROJECT_SOURCE_DIR}/include/iapf/fields/*.hpp")
+  list(REMOVE_ITEM _iapf_core_headers iapf/all.hpp)  # the all-in-one of iapf::iapf
+  get_target_property(_iapf_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  foreach(_h IN LISTS _iapf_core_headers)
+    add_test(NAME boundary.core.${_h}
+      COMMAND "${CMAKE_COMMAND}" "-DCXX=${CMAKE_CXX_COMPILER}" "-DHEADER=${_h}"
+              "-DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include" "-DEIGEN_DIRS=${_iapf_eigen_dirs}"
+              "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/boundary"
+              -P "${CMAKE_CURRENT_SOURCE_DIR}/boundary/core_header.cmake")
+    set_tests_properties(boundary.core.${_h} PROPERTIES LABELS boundary TIMEOUT 120)
+  endforeach()
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # No-allocation proof (STYLE habit 3): its own program, since EIGEN_RUNTIME_NO_MALLOC must hold in
@@ -88,7 +120,8 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install ${BUILD_DIR} --prefix ${PREFIX} failed: ${rc}")
 endif()
 foreach(f include/iapf/version.hpp "${CMAKEDIR}/iapfConfig.cmake"
-          "${CMAKEDIR}/iapfConfigVersion.cmake" "${CMAKEDIR}/iapfTargets.cmake")
+          "${CMAKEDIR}/iapfConfigVersion.cmake" "${CMAKEDIR}/iapfCoreTargets.cmake"
+          "${CMAKEDIR}/iapfFclTargets.cmake" "${CMAKEDIR}/iapfSimTargets.cmake")
   if(NOT EXISTS "${PREFIX}/${f}")
     message(FATAL_ERROR "install tree lacks ${f}")
   endif()

@@ -6,31 +6,13 @@
 
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
+#include "support/diamond_uav.hpp"
 
 using namespace iapf;
+using iapf_test::paper_params;
+using iapf_test::uav1;
 
 namespace {
-
-template <class S>
-ControllerParams<S> paper_params(Algorithm a = Algorithm::iapf_consensus) {
-  ControllerParams<S> p;  // §5.1: q = 0.5, gamma = (0.001, 0.5, 1)
-  p.algorithm = a;
-  p.repulsive.d_min = S(2);
-  p.repulsive.d_max = S(20);
-  p.inter_uav.d_min = S(5);
-  p.inter_uav.d_max = S(100);
-  return p;
-}
-
-template <class S>
-UavSetup<S> uav1() {  // UAV 1 of the diamond: links to 2 and 3 with a_ij = 2, d_uij = 40 m
-  UavSetup<S> u;
-  u.id = 1;
-  u.target = Vec3<S>(S(470), S(30), S(129.6));
-  u.formation_offset = Vec3<S>(S(0), S(0), S(34.641016));
-  u.links = {{2, S(2), S(40)}, {3, S(2), S(40)}};
-  return u;
-}
 
 template <class S>
 NeighbourMessage<S> message(int sender, const Vec3<S>& x, const Vec3<S>& v, const Vec3<S>& offset,
@@ -311,7 +293,7 @@ TEMPLATE_TEST_CASE(
   for (const Obstacle<S>& o : bad) {
     INFO("shape " << int(o.shape) << " radius " << o.radius << " height " << o.height << " at "
                   << o.position.transpose() << " v " << o.velocity.transpose());
-    CHECK(validate(o) != nullptr);
+    CHECK(!validate(o).empty());
     const ControlOutput<S> out = run({good, o});
     CHECK(out.acceleration == reference.acceleration);
     CHECK(out.repulsive == reference.repulsive);
@@ -389,66 +371,6 @@ TEST_CASE("links are found whatever the order of links, messages and sensed UAVs
       CHECK((out.acceleration - ref.acceleration).norm() <= 1e-12 * ref.acceleration.norm());
     }
   }
-}
-
-TEST_CASE("every surface-point rule and distance backend gives the kernels' repulsion",
-          "[controller]") {
-  using S = double;
-  std::mt19937 rng(41);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Obstacle<S> cyl, dome, ball;
-  cyl.shape = ObstacleShape::cylinder;
-  cyl.position = Vec3<S>(0, 0, 0);
-  cyl.radius = 10;
-  cyl.height = 80;
-  dome.shape = ObstacleShape::hemisphere;
-  dome.position = Vec3<S>(0, 0, 0);
-  dome.radius = 30;
-  ball.position = Vec3<S>(0, 0, 50);
-  ball.radius = 12;
-  ball.velocity = Vec3<S>(1, 2, 0);
-  for (SurfacePointRule rule : {SurfacePointRule::closest_point, SurfacePointRule::centre_line})
-    for (DistanceBackend backend : {DistanceBackend::closed_form, DistanceBackend::fcl}) {
-      ControllerParams<S> p = paper_params<S>();
-      p.surface_point = rule;
-      p.distance_backend = backend;
-      p.scales.length_unit = 10;
-      p.scales.velocity_unit = 2;
-      const Controller<S> c(p, uav1<S>());
-      RepulsiveParams<S> rp = p.repulsive;
-      rp.d_min /= 10;
-      rp.d_max /= 10;
-      int checked = 0;
-      for (int k = 0; k < 300; ++k) {
-        const Obstacle<S>& o = k % 3 == 0 ? cyl : (k % 3 == 1 ? dome : ball);
-        const Vec3<S> x = o.geometric_centre() + Vec3<S>(45 * u(rng), 45 * u(rng), 45 * u(rng));
-        const SurfacePoint<S> sp =
-            rule == SurfacePointRule::centre_line
-                ? centre_line_surface_point(o, x)
-                : (backend == DistanceBackend::fcl ? closest_surface_point_fcl(o, x)
-                                                   : closest_surface_point(o, x));
-        if (!(sp.signed_distance > p.repulsive.d_min && sp.signed_distance <= p.repulsive.d_max))
-          continue;
-        ObstacleView<S> view;
-        view.surface_point = sp.point / 10;
-        view.normal = sp.normal;
-        view.distance = sp.signed_distance / 10;
-        view.centre = o.geometric_centre() / 10;
-        view.speed = o.speed() / 2;
-        const Vec3<S> expected =
-            repulsive_force(Vec3<S>(x / 10), Vec3<S>(uav1<S>().target / 10), view, rp, p.scales)
-                .force;
-        const std::vector<Obstacle<S>> obstacles = {o};
-        ControlInput<S> in;
-        in.self.position = x;
-        in.obstacles = obstacles;
-        const ControlOutput<S> out = c.step(in);
-        INFO("rule " << int(rule) << " backend " << int(backend) << " x " << x.transpose());
-        CHECK((out.repulsive - expected).norm() <= 1e-9 * expected.norm());
-        ++checked;
-      }
-      CHECK(checked > 30);
-    }
 }
 
 TEST_CASE("more obstacles than one batch holds are all summed", "[controller]") {

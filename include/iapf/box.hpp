@@ -1,4 +1,4 @@
-// Axis-aligned boxes: the bounding volumes of the broadphase (spatial_grid.hpp, box_tree.hpp).
+// Axis-aligned boxes: the bounding volumes of the broadphase (sim/spatial_grid.hpp, sim/box_grid.hpp) and the obstacles' bounding_box().
 #pragma once
 
 #include <cmath>

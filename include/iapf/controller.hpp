@@ -86,9 +86,6 @@ enum class SurfacePointRule {
   centre_line     ///< the paper's text: where the segment UAV -> geometric centre meets the surface
 };
 
-/// How obstacle distances are computed. Both are exact; see obstacles.hpp.
-enum class DistanceBackend { closed_form, fcl };
-
 /// Parameters shared by every UAV of a formation. Lengths in metres, times in seconds. Defaults
 /// read the paper literally where it gives a value (§5.1) and are marked "choice" where it does
 /// not.
@@ -101,8 +98,9 @@ struct ControllerParams {
   InterUavParams<S> inter_uav;     ///< Eq. 21-24 [m]
   ClassicApfParams<S> classic;     ///< Eq. 6-9 for A1 [m]
   FieldScales<S> scales;           ///< length/velocity units, exponent and force caps
+  /// The closest point comes from the Controller's distance policy (ClosedFormDistance by
+  /// default; FclDistance in iapf/fcl/distance.hpp); the centre line is always in closed form.
   SurfacePointRule surface_point = SurfacePointRule::closest_point;
-  DistanceBackend distance_backend = DistanceBackend::closed_form;
   /// Weight of Eq. 22's repulsive branch for a sensed UAV j with a_ij = 0 (in N_bar_i(t) but not in
   /// N_i). Literal reading: 0, so such pairs (UAVs 2 and 3 of the diamond) never repel.
   S unlinked_weight = S(0);
@@ -176,13 +174,15 @@ struct ControlOutput {
   unsigned messages_ignored = 0;  ///< stale, from unknown senders, or not finite
 };
 
-template <class S>
+/// One UAV's controller. `Distance` is the distance policy (see ClosedFormDistance): the core
+/// needs Eigen alone; `Controller<S, FclDistance>` computes x_op through FCL.
+template <class S, class Distance = ClosedFormDistance>
 class Controller {
  public:
   /// Validates and keeps a copy of the configuration. Throws std::invalid_argument listing every
   /// problem (compiled with exceptions); without exceptions check ok() instead.
-  Controller(const ControllerParams<S>& params, UavSetup<S> setup)
-      : params_(params), setup_(std::move(setup)) {
+  Controller(const ControllerParams<S>& params, UavSetup<S> setup, Distance distance = Distance())
+      : params_(params), setup_(std::move(setup)), distance_(distance) {
     issues_ = validate(params_, setup_);
     if (!issues_.empty()) {
 #if defined(__cpp_exceptions)
@@ -198,6 +198,7 @@ class Controller {
   const ConfigIssues& issues() const noexcept { return issues_; }
   const ControllerParams<S>& params() const noexcept { return params_; }
   const UavSetup<S>& setup() const noexcept { return setup_; }
+  const Distance& distance() const noexcept { return distance_; }
 
   /// Every problem in the configuration, each naming its key path.
   static ConfigIssues validate(const ControllerParams<S>& p, const UavSetup<S>& u,
@@ -459,12 +460,12 @@ class Controller {
   SurfacePoint<S> surface_point(const Obstacle<S>& o, const Vec3<S>& x) const noexcept {
     if (params_.surface_point == SurfacePointRule::centre_line)
       return centre_line_surface_point(o, x);
-    return params_.distance_backend == DistanceBackend::fcl ? closest_surface_point_fcl(o, x)
-                                                            : closest_surface_point(o, x);
+    return distance_.closest(o, x);
   }
 
   /// A sensed obstacle that is not a valid shape (non-finite, non-positive size) is ignored.
-  /// Accepts exactly what iapf::validate(o) accepts (tested), without a branch per field.
+  /// Accepts exactly what iapf::validate(o) accepts (tested), without a branch per field and
+  /// without building strings: the step cannot call validate().
   static bool valid_obstacle(const Obstacle<S>& o) noexcept {
     const S inf = std::numeric_limits<S>::infinity();
     const bool finite = detail::finite_probe(o.position) + detail::finite_probe(o.velocity) == S(0);
@@ -486,6 +487,7 @@ class Controller {
 
   ControllerParams<S> params_;
   UavSetup<S> setup_;
+  Distance distance_;
   ConfigIssues issues_;
   AttractiveParams<S> attractive_;
   RepulsiveParams<S> repulsive_;

@@ -1,10 +1,10 @@
-// Umbrella header: the whole iapf library (header-only; needs Eigen 3 and FCL).
+// Umbrella header of iapf::core, the on-board part: types, fields, consensus, dynamics,
+// closed-form obstacle geometry, the per-UAV controller and its validation. Needs Eigen only;
+// builds with -fno-exceptions -fno-rtti; no I/O, no threads, nothing allocated in a control step.
+// The FCL backend is iapf/fcl/fcl.hpp, the simulator iapf/sim/sim.hpp, everything iapf/all.hpp.
 #pragma once
 
 #include "iapf/box.hpp"
-#include "iapf/box_grid.hpp"
-#include "iapf/box_tree.hpp"
-#include "iapf/broadphase.hpp"
 #include "iapf/consensus.hpp"
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
@@ -13,14 +13,8 @@
 #include "iapf/fields/field_result.hpp"
 #include "iapf/fields/inter_uav.hpp"
 #include "iapf/fields/repulsive.hpp"
-#include "iapf/graph.hpp"
-#include "iapf/metrics.hpp"
+#include "iapf/num_diff.hpp"
 #include "iapf/obstacles.hpp"
-#include "iapf/proximity.hpp"
-#include "iapf/scenario.hpp"
-#include "iapf/simulator.hpp"
-#include "iapf/spatial_grid.hpp"
-#include "iapf/thread_pool.hpp"
 #include "iapf/types.hpp"
 #include "iapf/validation.hpp"
 #include "iapf/version.hpp"

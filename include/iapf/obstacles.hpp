@@ -8,28 +8,39 @@
 // A surface query returns x_op of Eq. 16-19, the unit outward normal there, and the signed distance
 // d = |x_ui - x_op| (> 0 outside, < 0 inside) that Eq. 16-19 use:
 //   closest_surface_point      Euclidean nearest surface point, exact closed form;
-//   closest_surface_point_fcl  the same through FCL's narrowphase (outside points only);
+//   (closest_surface_point_fcl, the same through FCL, is in iapf/fcl/distance.hpp: this header
+//   needs Eigen only);
 //   centre_line_surface_point  the paper's literal x_op (text under Eq. 20): where the line from
 //                              the UAV to x_o meets the surface.
 // All queries are noexcept, allocation-free and total: every finite p gives a finite result with a
 // unit normal. Obstacles are checked once, up front, by validate(); queries assume valid input.
 #pragma once
 
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_cylinder.h>
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/sphere_sphere.h>
-
 #include <cmath>
 #include <limits>
+#include <string>
 #include <type_traits>
 
 #include "iapf/box.hpp"
 #include "iapf/types.hpp"
+#include "iapf/validation.hpp"
 
 namespace iapf {
 
 enum class ObstacleShape { sphere, cylinder, hemisphere };
+
+/// The shape's name as scenario files and obstacles.csv spell it.
+inline const char* to_string(ObstacleShape s) noexcept {
+  switch (s) {
+    case ObstacleShape::sphere:
+      return "sphere";
+    case ObstacleShape::cylinder:
+      return "cylinder";
+    case ObstacleShape::hemisphere:
+      return "hemisphere";
+  }
+  return "?";
+}
 
 /// One obstacle at one instant. Plain aggregate; check it once with validate().
 template <class S>
@@ -266,36 +277,6 @@ inline SurfacePoint<S> world_query(QueryKind kind, const Obstacle<S>& o,
   return far_query(kind, o, p, H);
 }
 
-// FCL's probe: a sphere of radius 0 at p. FCL's sphere-sphere and sphere-cylinder distance
-// routines are closed forms (no GJK iteration), exact to rounding for radius 0, and they only
-// touch fixed-size Eigen values on the stack. Returns false when FCL does not prove separation
-// (p inside or on the surface): FCL gives no signed distance there.
-template <class S>
-inline fcl::Transform3<S> translation(const Vec3<S>& t) noexcept {
-  fcl::Transform3<S> X = fcl::Transform3<S>::Identity();
-  X.translation() = t;
-  return X;
-}
-
-template <class S>
-inline bool fcl_sphere_distance(const Vec3<S>& p, const Vec3<S>& centre, S R, Vec3<S>* point,
-                                S* distance) noexcept {
-  const fcl::Sphere<S> probe(S(0));
-  const fcl::Sphere<S> ball(R);
-  return fcl::detail::sphereSphereDistance(probe, translation(p), ball, translation(centre),
-                                           distance, static_cast<Vec3<S>*>(nullptr), point);
-}
-
-// fcl::Cylinder is centred on its origin with axis z: pass the mid-axis point.
-template <class S>
-inline bool fcl_cylinder_distance(const Vec3<S>& p, const Vec3<S>& mid_axis, S R, S H,
-                                  Vec3<S>* point, S* distance) noexcept {
-  const fcl::Sphere<S> probe(S(0));
-  const fcl::Cylinder<S> cylinder(R, H);
-  return fcl::detail::sphereCylinderDistance(probe, translation(p), cylinder, translation(mid_axis),
-                                             distance, static_cast<Vec3<S>*>(nullptr), point);
-}
-
 }  // namespace detail
 
 /// Euclidean nearest surface point x_op, exact closed form. Fixed choices where the nearest point
@@ -308,56 +289,15 @@ SurfacePoint<S> closest_surface_point(const Obstacle<S>& o, const Vec3<S>& p) no
   return detail::world_query(detail::QueryKind::closest, o, p);
 }
 
-/// The same query through FCL 0.7's narrowphase: a radius-0 fcl::Sphere at p against
-///   sphere:     fcl::Sphere(R), fcl::detail::sphereSphereDistance;
-///   cylinder:   fcl::Cylinder(R, H) at the mid-axis point, fcl::detail::sphereCylinderDistance;
-///   hemisphere: FCL has no hemisphere. Above the base plane (z >= base) the hemisphere's nearest
-///               point is the full sphere's (see hemisphere_local), so FCL's sphere query is
-///               exact there; below it the nearest point lies in the base disk, which is also
-///               the nearest point of any cylinder of radius R standing on that disk, so FCL's
-///               cylinder query with fcl::Cylinder(R, R) on the base is exact there. No hull.
-/// These are the routines GJKSolver_libccd dispatches sphere-sphere and sphere-cylinder to;
-/// calling them directly skips the solver object. Where FCL proves no separation (inside, on the
-/// surface) or the distance is below tiny_length (normal ill-defined), and in the far field, the
-/// closed form answers. normal = (p - point) / |p - point|; its direction error is about
-/// eps |p| / distance, worse than the closed form's per-feature normals close to the surface.
-/// Allocation: none. Checked (FCL 0.7.0, GCC 12, -O2) with a counting global operator new over
-/// 3e5 queries per shape and scalar, and with valgrind's heap count (same total for 1 and 2e4
-/// query rounds): 0 per query, float and double, every shape and region. The fcl::Sphere /
-/// fcl::Cylinder temporaries are stack objects (vtable, AABB); the routines touch no std::vector.
-/// Cost: 2-10x the closed form (the double routines are out-of-line in libfcl and do a full
-/// rigid-transform inverse and product).
-template <class S>
-SurfacePoint<S> closest_surface_point_fcl(const Obstacle<S>& o, const Vec3<S>& p) noexcept {
-  if (!detail::in_direct_range(o, p.x() - o.position.x(), p.y() - o.position.y(),
-                               p.z() - o.position.z()))
+/// Distance policy of a Controller (its second template parameter): how x_op of Eq. 16-19 is
+/// found when SurfacePointRule::closest_point is chosen. Any type with this member works; this one
+/// is the closed form above and needs Eigen only. FclDistance (iapf/fcl/distance.hpp) is FCL's.
+struct ClosedFormDistance {
+  template <class S>
+  SurfacePoint<S> closest(const Obstacle<S>& o, const Vec3<S>& p) const noexcept {
     return closest_surface_point(o, p);
-  Vec3<S> point = Vec3<S>::Zero();
-  S distance = S(-1);
-  bool outside = false;
-  switch (o.shape) {
-    case ObstacleShape::cylinder:
-      outside = detail::fcl_cylinder_distance(p, o.geometric_centre(), o.radius, o.height, &point,
-                                              &distance);
-      break;
-    case ObstacleShape::hemisphere:
-      if (p.z() < o.position.z()) {
-        const Vec3<S> mid(o.position.x(), o.position.y(), o.position.z() + o.radius / S(2));
-        outside = detail::fcl_cylinder_distance(p, mid, o.radius, o.radius, &point, &distance);
-      } else {
-        outside = detail::fcl_sphere_distance(p, o.position, o.radius, &point, &distance);
-      }
-      break;
-    case ObstacleShape::sphere:
-    default:
-      outside = detail::fcl_sphere_distance(p, o.position, o.radius, &point, &distance);
-      break;
   }
-  const Vec3<S> v = p - point;
-  const S len = v.norm();
-  if (!outside || !(len > detail::tiny_length<S>())) return closest_surface_point(o, p);
-  return {point, detail::unit_or_zero(v, len), distance};
-}
+};
 
 /// The paper's literal x_op (text under Eq. 20): where the segment from p to x_o =
 /// geometric_centre() meets the surface, the crossing nearest p. signed_distance = +-|p - point|,
@@ -371,21 +311,6 @@ SurfacePoint<S> closest_surface_point_fcl(const Obstacle<S>& o, const Vec3<S>& p
 template <class S>
 SurfacePoint<S> centre_line_surface_point(const Obstacle<S>& o, const Vec3<S>& p) noexcept {
   return detail::world_query(detail::QueryKind::centre_line, o, p);
-}
-
-/// nullptr when o is valid, else a static message naming the field. height is checked only for a
-/// cylinder (other shapes ignore it).
-template <class S>
-const char* validate(const Obstacle<S>& o) noexcept {
-  if (o.shape != ObstacleShape::sphere && o.shape != ObstacleShape::cylinder &&
-      o.shape != ObstacleShape::hemisphere)
-    return "shape must be sphere, cylinder or hemisphere";
-  if (!detail::all_finite(o.position)) return "position must be finite";
-  if (!(std::isfinite(o.radius) && o.radius > S(0))) return "radius must be finite and > 0";
-  if (o.shape == ObstacleShape::cylinder && !(std::isfinite(o.height) && o.height > S(0)))
-    return "height must be finite and > 0";
-  if (!detail::all_finite(o.velocity)) return "velocity must be finite";
-  return nullptr;
 }
 
 /// A static or moving obstacle over time (the paper's moving sphere "moves from (120,25,95) to
@@ -418,15 +343,39 @@ struct ObstacleTrack {
   }
 };
 
-/// nullptr when tr is valid, else a static message naming the field (body fields as in
-/// validate(Obstacle)). end and speed are checked only for a moving track.
+/// The one obstacle check (the YAML loader, Scenario validation and the API all use it): every
+/// problem of the track, each with its key path under `prefix` (e.g. "obstacles[3].radius").
+/// height is checked only for a cylinder, motion only for a moving track; body.velocity is
+/// ignored (at() sets it). Set-up only: it builds strings.
 template <class S>
-const char* validate(const ObstacleTrack<S>& tr) noexcept {
-  if (const char* e = validate(tr.body)) return e;
-  if (!tr.moving) return nullptr;
-  if (!detail::all_finite(tr.end)) return "end must be finite";
-  if (!(std::isfinite(tr.speed) && tr.speed > S(0))) return "speed must be finite and > 0";
-  return nullptr;
+void validate(const ObstacleTrack<S>& tr, const std::string& prefix, ConfigIssues& out) {
+  detail::IssueCollector c(out);
+  const Obstacle<S>& o = tr.body;
+  if (o.shape != ObstacleShape::sphere && o.shape != ObstacleShape::cylinder &&
+      o.shape != ObstacleShape::hemisphere)
+    c.add(prefix + ".shape", "must be sphere, cylinder or hemisphere");
+  c.finite_vector(prefix + ".position", o.position);
+  c.positive(prefix + ".radius", o.radius);
+  if (o.shape == ObstacleShape::cylinder) c.positive(prefix + ".height", o.height);
+  if (!tr.moving) return;
+  c.finite_vector(prefix + ".motion.to", tr.end);
+  c.positive(prefix + ".motion.speed", tr.speed);
+}
+
+template <class S>
+ConfigIssues validate(const ObstacleTrack<S>& tr, const std::string& prefix = "obstacle") {
+  ConfigIssues out;
+  validate(tr, prefix, out);
+  return out;
+}
+
+/// The same for one sensed obstacle at one instant (velocity must be finite too).
+template <class S>
+ConfigIssues validate(const Obstacle<S>& o, const std::string& prefix = "obstacle") {
+  ConfigIssues out;
+  validate(ObstacleTrack<S>{o, false, Vec3<S>::Zero(), S(0)}, prefix, out);
+  detail::IssueCollector(out).finite_vector(prefix + ".velocity", o.velocity);
+  return out;
 }
 
 }  // namespace iapf

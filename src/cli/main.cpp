@@ -16,7 +16,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <iapf/simulator.hpp>
+#include <iapf/sim/simulator.hpp>
 #include <iapf/version.hpp>
 #include <optional>
 #include <string>

@@ -5,18 +5,6 @@
 
 namespace iapf::cli {
 
-const char* shape_name(ObstacleShape s) noexcept {
-  switch (s) {
-    case ObstacleShape::sphere:
-      return "sphere";
-    case ObstacleShape::cylinder:
-      return "cylinder";
-    case ObstacleShape::hemisphere:
-      return "hemisphere";
-  }
-  return "?";
-}
-
 bool parse_pairs_mode(const std::string& text, PairsMode& mode) noexcept {
   if (text == "all")
     mode = PairsMode::all;
@@ -93,7 +81,7 @@ void Recorder::record(const Simulator<double>& sim) {
     CsvFile& f = obstacles_;
     f.field(t);
     f.field(static_cast<long long>(o));
-    f.field(shape_name(b.shape));
+    f.field(to_string(b.shape));
     for (int i = 0; i < 3; ++i) f.field(b.position[i]);
     for (int i = 0; i < 3; ++i) f.field(b.velocity[i]);
     f.field(b.radius);

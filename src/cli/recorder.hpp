@@ -5,7 +5,7 @@
 // DIR, so a stale result can never be mistaken for this run's).
 #pragma once
 
-#include <iapf/simulator.hpp>
+#include <iapf/sim/simulator.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,7 +14,6 @@
 
 namespace iapf::cli {
 
-const char* shape_name(ObstacleShape s) noexcept;
 
 /// Which UAV pairs pairs.csv gets a row for at every recorded time (--pairs).
 enum class PairsMode {

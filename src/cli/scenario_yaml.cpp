@@ -202,7 +202,7 @@ class ScenarioConverter {
     r_.choice<DistanceBackend>(
         m, "distance_backend",
         {{"closed_form", DistanceBackend::closed_form}, {"fcl", DistanceBackend::fcl}},
-        c.distance_backend);
+        sc_.distance_backend);
   }
 
   void convert_metrics(const Map& root) {

@@ -14,7 +14,7 @@
 // .cpp (the schema and the mapping of iapf::validate issues back to lines).
 #pragma once
 
-#include <iapf/scenario.hpp>
+#include <iapf/sim/scenario.hpp>
 #include <string>
 #include <vector>
 

@@ -45,7 +45,7 @@ void print_metrics(std::FILE* out, const Simulator<double>& sim) {
     for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
       const ObstacleClearance<double>& c = fm.obstacle_clearance(o);
       const std::string name = "obstacles[" + std::to_string(o) + "] " +
-                               shape_name(sc.obstacles[o].body.shape) +
+                               to_string(sc.obstacles[o].body.shape) +
                                (sc.obstacles[o].moving ? " (moving)" : "");
       std::fprintf(out, "  %-30s %-10s UAV %d at t = %.6g s\n", name.c_str(),
                    fmt("%.6g", c.distance).c_str(), c.uav, c.time);
@@ -159,7 +159,7 @@ void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport
   } else {
     const auto o = static_cast<std::size_t>(cl.obstacle);
     std::fprintf(out, "min clearance   %.6g m, UAV %d to obstacles[%zu] (%s) at t = %.6g s (%s)\n",
-                 cl.distance, cl.uav, o, shape_name(sc.obstacles[o].body.shape),
+                 cl.distance, cl.uav, o, to_string(sc.obstacles[o].body.shape),
                  st.min_clearance_time(), cl.distance > 0 ? "ok" : "COLLISION");
   }
   if (metrics)

@@ -4,7 +4,7 @@
 #pragma once
 
 #include <cstdio>
-#include <iapf/simulator.hpp>
+#include <iapf/sim/simulator.hpp>
 #include <string>
 #include <vector>
 

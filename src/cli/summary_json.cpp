@@ -112,7 +112,7 @@ std::string summary_json(const Simulator<double>& sim, const std::string& scenar
         .key("obstacle")
         .value(cl.obstacle)
         .key("type")
-        .value(shape_name(sc.obstacles[static_cast<std::size_t>(cl.obstacle)].body.shape))
+        .value(to_string(sc.obstacles[static_cast<std::size_t>(cl.obstacle)].body.shape))
         .key("time")
         .value(st.min_clearance_time());
   else
@@ -132,7 +132,7 @@ std::string summary_json(const Simulator<double>& sim, const std::string& scenar
   for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
     j.begin_object();
     j.key("obstacle").value(o);
-    j.key("type").value(shape_name(sc.obstacles[o].body.shape));
+    j.key("type").value(to_string(sc.obstacles[o].body.shape));
     j.key("moving").value(sc.obstacles[o].moving);
     const ObstacleClearance<double>* c = on ? &fm.obstacle_clearance(o) : nullptr;
     if (c && c->uav > 0)

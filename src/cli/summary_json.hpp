@@ -2,7 +2,7 @@
 // RunStatistics and FormationMetrics; computes no physics.
 #pragma once
 
-#include <iapf/simulator.hpp>
+#include <iapf/sim/simulator.hpp>
 #include <string>
 
 namespace iapf::cli {

@@ -1,5 +1,5 @@
-# noexcept.build_and_run (label "noexcept"): the on-board headers (types, validation, fields/*,
-# consensus, obstacles, dynamics, graph, controller) compiled with -fno-exceptions, a control step
+# noexcept.build_and_run (label "noexcept"): iapf::core (iapf/iapf.hpp, linked against Eigen
+# alone) compiled with -fno-exceptions -fno-rtti, a control step
 # of every algorithm run, and an invalid configuration reported through Controller::ok() /
 # issues(). The program is EXCLUDE_FROM_ALL and built by the test itself, so that a header that
 # stops compiling without exceptions fails this test instead of everybody's build.
@@ -13,9 +13,9 @@ if(MSVC)
   return()
 endif()
 add_executable(iapf_noexcept EXCLUDE_FROM_ALL "${PROJECT_SOURCE_DIR}/tests/noexcept/noexcept.cpp")
-target_link_libraries(iapf_noexcept PRIVATE iapf::iapf)
+target_link_libraries(iapf_noexcept PRIVATE iapf::core)
 iapf_configure_own_target(iapf_noexcept)
-target_compile_options(iapf_noexcept PRIVATE -fno-exceptions)
+target_compile_options(iapf_noexcept PRIVATE -fno-exceptions -fno-rtti)
 
 set(_iapf_noexcept_script "${CMAKE_CURRENT_BINARY_DIR}/noexcept_build_and_run.cmake")
 file(WRITE "${_iapf_noexcept_script}" [=[

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "iapf/iapf.hpp"
+#include "iapf/all.hpp"
 
 static std::atomic<long> g_news{0};
 
@@ -131,7 +131,7 @@ template <class S>
 bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend,
            iapf::SurfacePointRule rule, iapf::Algorithm algorithm,
            iapf::SimulatorOptions options = {}, int steps = 2000) {
-  sc.controller.distance_backend = backend;
+  sc.distance_backend = backend;
   sc.controller.surface_point = rule;
   sc.controller.algorithm = algorithm;
   iapf::Simulator<S> sim(sc, options);  // set-up may allocate

@@ -1,32 +1,24 @@
-// The on-board kernel headers compile and work without exceptions (-fno-exceptions): a flight
-// computer build may disable them. Includes exactly the on-board set: types, validation, fields/*,
-// consensus, obstacles, dynamics, graph (set-up only), controller. Runs control steps of every
+// iapf::core compiles and works without exceptions and without RTTI (-fno-exceptions -fno-rtti):
+// a flight computer build disables both. Includes the core's umbrella, iapf/iapf.hpp (types,
+// validation, fields/*, consensus, obstacles, dynamics, controller), linked against iapf::core
+// alone (Eigen). Runs control steps of every
 // algorithm in float and double, and shows that an invalid configuration is reported through
 // Controller::ok() / issues() (the constructor throws only when exceptions are enabled) and that
 // step() of such a controller returns a zero command. Exit status 0 = every check passed.
 //
-// Not in the set: scenario.hpp and simulator.hpp (Simulator's constructor throws ScenarioError)
-// and metrics.hpp, which are off-board (ground simulation and evaluation) headers.
+// Not in the set: iapf/sim/ (simulation and evaluation, off board) and iapf/fcl/.
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
 #error "tests/noexcept/noexcept.cpp must be compiled with -fno-exceptions"
+#endif
+#if defined(__cpp_rtti) || defined(__GXX_RTTI)
+#error "tests/noexcept/noexcept.cpp must be compiled with -fno-rtti"
 #endif
 
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include "iapf/consensus.hpp"
-#include "iapf/controller.hpp"
-#include "iapf/dynamics.hpp"
-#include "iapf/fields/attractive.hpp"
-#include "iapf/fields/classic_apf.hpp"
-#include "iapf/fields/field_result.hpp"
-#include "iapf/fields/inter_uav.hpp"
-#include "iapf/fields/repulsive.hpp"
-#include "iapf/graph.hpp"
-#include "iapf/obstacles.hpp"
-#include "iapf/types.hpp"
-#include "iapf/validation.hpp"
+#include "iapf/iapf.hpp"
 
 namespace {
 
@@ -115,10 +107,10 @@ void run_invalid() {
   const iapf::ControlOutput<S> out = ctl.step(in);
   check(out.acceleration.isZero(), "step() of an invalid controller is a zero command");
 
-  // The set-up helper for the graph works without exceptions too.
-  iapf::MatrixX<S> a(2, 2);
-  a << 0, 1, 2, 0;  // asymmetric
-  check(!iapf::CommunicationGraph<S>(a).validate(true).empty(), "graph validation reports");
+  // Obstacle validation reports through the same issues list.
+  iapf::ObstacleTrack<S> bad;
+  bad.body.radius = S(-1);
+  check(iapf::validate(bad, "obstacles[0]").size() == 1, "obstacle validation reports");
 }
 
 }  // namespace
@@ -135,6 +127,6 @@ int main() {
     std::printf("%d check(s) failed\n", g_failures);
     return 1;
   }
-  std::printf("ok: on-board headers without exceptions\n");
+  std::printf("ok: iapf::core without exceptions and RTTI\n");
   return 0;
 }

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "iapf/controller.hpp"
+#include "iapf/fcl/distance.hpp"
 
 namespace {
 
@@ -112,6 +113,7 @@ class Gen {
 template <class S>
 struct Case {
   iapf::ControllerParams<S> params;
+  iapf::DistanceBackend backend = iapf::DistanceBackend::closed_form;
   iapf::UavSetup<S> setup;
   std::vector<iapf::Obstacle<S>> obstacles;
   std::vector<iapf::NeighbourMessage<S>> messages;
@@ -120,7 +122,8 @@ struct Case {
 
 /// Parameters anywhere in their validated ranges (Controller::validate).
 template <class S>
-iapf::ControllerParams<S> random_params(Gen<S>& g, Algorithm alg) {
+iapf::ControllerParams<S> random_params(Gen<S>& g, Algorithm alg,
+                                       iapf::DistanceBackend* backend = nullptr) {
   iapf::ControllerParams<S> p;
   p.algorithm = alg;
   p.gains.gamma1 = g.log_uniform(1e-3, 1e2);
@@ -145,8 +148,9 @@ iapf::ControllerParams<S> random_params(Gen<S>& g, Algorithm alg) {
   p.scales.force_limit = g.log_uniform(1e-3, 1e30);
   p.surface_point =
       g.chance(0.7) ? iapf::SurfacePointRule::closest_point : iapf::SurfacePointRule::centre_line;
-  p.distance_backend =
+  const iapf::DistanceBackend b =
       g.chance(0.8) ? iapf::DistanceBackend::closed_form : iapf::DistanceBackend::fcl;
+  if (backend) *backend = b;
   p.unlinked_weight = g.chance(0.3) ? S(0) : g.log_uniform(1e-3, 1e2);
   p.unlinked_distance = g.log_uniform(1e-2, 1e3);
   p.velocity_damping = g.chance(0.5) ? S(0) : g.log_uniform(1e-3, 1e2);
@@ -158,7 +162,7 @@ iapf::ControllerParams<S> random_params(Gen<S>& g, Algorithm alg) {
 template <class S>
 Case<S> random_case(Gen<S>& g, Algorithm alg) {
   Case<S> c;
-  c.params = random_params(g, alg);
+  c.params = random_params(g, alg, &c.backend);
   iapf::UavSetup<S>& u = c.setup;
   u.id = g.integer(1, 8);
   u.target = g.vec(20);
@@ -305,7 +309,9 @@ void check_step_invariants(Algorithm alg) {
   std::uint64_t steps = 0, failures = 0;
   for (std::uint64_t k = 0; k < n; ++k) {
     Case<S> c = random_case(g, alg);
-    const iapf::Controller<S> ctl(c.params, c.setup);  // valid by construction: never throws
+    // valid by construction: never throws
+    const iapf::Controller<S, iapf::SelectableDistance> ctl(c.params, c.setup,
+                                                            iapf::SelectableDistance{c.backend});
     REQUIRE(ctl.ok());
     for (int r = 0; r < kInputsPerCase; ++r) {
       const iapf::ControlInput<S> in = random_input(g, c);
@@ -351,7 +357,6 @@ void check_barrier_direction(Algorithm alg) {
   for (std::uint64_t k = 0; k < n; ++k) {
     iapf::ControllerParams<S> p = random_params(g, alg);
     p.surface_point = iapf::SurfacePointRule::closest_point;
-    p.distance_backend = iapf::DistanceBackend::closed_form;
     p.scales.length_unit = S(1);
     iapf::UavSetup<S> u;
     u.id = 1;

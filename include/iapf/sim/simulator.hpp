@@ -19,13 +19,14 @@
 #include <string>
 #include <vector>
 
-#include "iapf/broadphase.hpp"
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
-#include "iapf/metrics.hpp"
-#include "iapf/proximity.hpp"
-#include "iapf/scenario.hpp"
-#include "iapf/thread_pool.hpp"
+#include "iapf/fcl/distance.hpp"
+#include "iapf/sim/broadphase.hpp"
+#include "iapf/sim/metrics.hpp"
+#include "iapf/sim/proximity.hpp"
+#include "iapf/sim/scenario.hpp"
+#include "iapf/sim/thread_pool.hpp"
 
 namespace iapf {
 
@@ -54,21 +55,44 @@ struct SimulatorOptions {
   bool broadphase = true;
 };
 
+/// The controller type the simulator runs: the backend of Scenario::distance_backend chosen at
+/// run time (SelectableDistance), so that one type serves every scenario.
+template <class S>
+using SimController = Controller<S, SelectableDistance>;
+
 template <class S>
 class Simulator {
  public:
   /// Validates the scenario (throws ScenarioError listing every problem) and sets up one
   /// Controller per UAV. All buffers are sized here: step() allocates nothing.
   explicit Simulator(Scenario<S> scenario, SimulatorOptions options = {})
-      : sc_(std::move(scenario)), options_(options) {
-    ConfigIssues issues = validate(sc_);
+      : Simulator(checked(std::move(scenario)), options, Validated{}) {}
+
+  /// The same without exceptions: nullptr, and every problem in `issues`, when the scenario is
+  /// invalid (the issues vocabulary of the core: iapf::validate, Controller::issues()).
+  static std::unique_ptr<Simulator> create(Scenario<S> scenario, ConfigIssues& issues,
+                                           SimulatorOptions options = {}) {
+    issues = validate(scenario);
+    if (!issues.empty()) return nullptr;
+    return std::unique_ptr<Simulator>(new Simulator(std::move(scenario), options, Validated{}));
+  }
+
+ private:
+  struct Validated {};
+  static Scenario<S> checked(Scenario<S> sc) {
+    ConfigIssues issues = validate(sc);
     if (!issues.empty()) throw ScenarioError(std::move(issues));
+    return sc;
+  }
+  Simulator(Scenario<S> scenario, SimulatorOptions options, Validated)
+      : sc_(std::move(scenario)), options_(options) {
     const std::size_t n = sc_.size(), m = sc_.obstacles.size();
     controllers_.reserve(n);
     std::size_t max_links = 0;
     const SparseGraph<S> links = graph_links(sc_);  // built once: O(n + e) per-UAV link lists
     for (std::size_t k = 0; k < n; ++k) {
-      controllers_.emplace_back(sc_.controller, make_setup(sc_, links, k));
+      controllers_.emplace_back(sc_.controller, make_setup(sc_, links, k),
+                                SelectableDistance{sc_.distance_backend});
       const std::size_t l = controllers_.back().setup().links.size();
       max_links = l > max_links ? l : max_links;
     }
@@ -131,6 +155,7 @@ class Simulator {
     observe();
   }
 
+ public:
   /// Advances one dt: integrates the controls computed for the current state, then computes the
   /// controls for the new state (so states(), outputs() and obstacles() always belong together).
   void step() noexcept {
@@ -175,7 +200,7 @@ class Simulator {
   /// close_pairs are kept up to date (obstacle_nearest and inside_pairs feed only the metrics,
   /// and cost O(m) per step).
   const Proximity<S>& proximity() const noexcept { return proximity_; }
-  const Controller<S>& controller(std::size_t k) const noexcept { return controllers_[k]; }
+  const SimController<S>& controller(std::size_t k) const noexcept { return controllers_[k]; }
 
   /// V(t) of Eq. 38 now: equal, bit for bit, to metrics().lyapunov(states(), obstacles()), but
   /// without its all-pairs work. UAV i's repulsive term only sums the obstacles the broadphase
@@ -292,7 +317,7 @@ class Simulator {
 
   /// UAV i's control input, assembled as on board, and its Controller's step.
   ControlOutput<S> control(std::size_t i, Scratch& w, std::size_t chunk) noexcept {
-    const Controller<S>& ctl = controllers_[i];
+    const SimController<S>& ctl = controllers_[i];
     const Vec3<S>& xi = states_[i].position;
     w.inbox.clear();
     for (const Link<S>& l : ctl.setup().links) {
@@ -381,7 +406,7 @@ class Simulator {
 
   Scenario<S> sc_;
   SimulatorOptions options_;
-  std::vector<Controller<S>> controllers_;
+  std::vector<SimController<S>> controllers_;
   std::vector<AgentState<S>> states_, next_;
   std::vector<Vec3<S>> targets_, offsets_, expected_velocity_;
   std::vector<ControlOutput<S>> outputs_;

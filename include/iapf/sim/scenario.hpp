@@ -9,12 +9,13 @@
 #include <utility>
 #include <vector>
 
-#include "iapf/box_tree.hpp"
 #include "iapf/controller.hpp"
 #include "iapf/dynamics.hpp"
-#include "iapf/graph.hpp"
+#include "iapf/fcl/distance.hpp"
 #include "iapf/obstacles.hpp"
-#include "iapf/spatial_grid.hpp"
+#include "iapf/sim/box_grid.hpp"
+#include "iapf/sim/graph.hpp"
+#include "iapf/sim/spatial_grid.hpp"
 #include "iapf/validation.hpp"
 
 namespace iapf {
@@ -85,6 +86,8 @@ struct Scenario {
   MatrixX<S> expected_distance;
   std::vector<ObstacleTrack<S>> obstacles;
   ControllerParams<S> controller;
+  /// How each controller computes x_op (YAML `controller.distance_backend`): both are exact.
+  DistanceBackend distance_backend = DistanceBackend::closed_form;
   DynamicsParams<S> dynamics;
   S dt = S(0.05);            ///< integration step [s]
   S duration = S(300);       ///< maximum simulated time [s]
@@ -281,18 +284,7 @@ ConfigIssues validate(const Scenario<S>& sc) {
     c.finite_vector(U + "velocity", sc.uavs[k].start.velocity);
   }
   for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
-    const std::string O = "obstacles[" + std::to_string(k) + "]";
-    const ObstacleTrack<S>& t = sc.obstacles[k];
-    c.finite_vector(O + ".position", t.body.position);
-    c.positive(O + ".radius", t.body.radius);
-    if (t.body.shape == ObstacleShape::cylinder) c.positive(O + ".height", t.body.height);
-    if (t.moving) {
-      c.finite_vector(O + ".motion.to", t.end);
-      c.positive(O + ".motion.speed", t.speed);
-    }
-    // Anything else the obstacle module rejects (e.g. an unknown shape value).
-    if (out.empty() || out.back().path.rfind(O, 0) != 0)
-      if (const char* e = validate(t)) c.add(O, e);
+    validate(sc.obstacles[k], "obstacles[" + std::to_string(k) + "]", out);
   }
 
   // Graph, dense: square n x n, weights >= 0, zero diagonal, symmetric if undirected, spanning
@@ -355,15 +347,19 @@ ConfigIssues validate(const Scenario<S>& sc) {
   if (!out.empty()) return out;
 
   // Initial geometry: nobody starts inside an obstacle or closer than the safety distance. The
-  // candidates come from a box tree over the obstacles at t = 0 and a grid of the start positions
-  // (queries widened by detail::query_slack, so culling only drops what the exact test rejects),
-  // sorted, so the exact closed-form test reports exactly what, and in the order, the scan of every
-  // UAV against every obstacle and UAV would: O((n + m) log + hits) instead of O(n m + n^2).
+  // candidates come from a column grid of the obstacles' boxes at t = 0 (the broadphase's
+  // BoxGrid) and a grid of the start positions (queries widened by detail::query_slack, so
+  // culling only drops what the exact test rejects), sorted, so the exact closed-form test reports
+  // exactly what, and in the order, the scan of every UAV against every obstacle and UAV would:
+  // O((n + m) log + hits) instead of O(n m + n^2).
   const std::size_t m = sc.obstacles.size();
   std::vector<Obstacle<S>> at_start(m);
   for (std::size_t o = 0; o < m; ++o) at_start[o] = sc.obstacles[o].at(S(0));
-  BoxTree<S> tree;
-  tree.build(m, [&](std::size_t o) { return bounding_box(at_start[o]); });
+  BoxGrid<S> tree;
+  tree.reserve(m);
+  tree.build(
+      m, [&](std::size_t o) { return bounding_box(at_start[o]); },
+      S(2) * sc.controller.repulsive.d_max);
   std::vector<std::size_t> ids;
   // The obstacles within r of p in index order (every one when p or r is not finite).
   const auto obstacles_near = [&](const Vec3<S>& p, S r) {

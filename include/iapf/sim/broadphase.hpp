@@ -17,10 +17,10 @@
 #include <limits>
 #include <vector>
 
-#include "iapf/box_grid.hpp"
+#include "iapf/sim/box_grid.hpp"
 #include "iapf/obstacles.hpp"
-#include "iapf/proximity.hpp"
-#include "iapf/spatial_grid.hpp"
+#include "iapf/sim/proximity.hpp"
+#include "iapf/sim/spatial_grid.hpp"
 #include "iapf/types.hpp"
 
 namespace iapf {

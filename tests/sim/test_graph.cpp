@@ -4,7 +4,7 @@
 #include <random>
 
 #include "iapf/consensus.hpp"
-#include "iapf/graph.hpp"
+#include "iapf/sim/graph.hpp"
 
 using namespace iapf;
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <iapf/iapf.hpp>
+#include <iapf/all.hpp>
 #include <random>
 #include <vector>
 

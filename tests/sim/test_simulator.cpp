@@ -5,7 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
-#include <iapf/iapf.hpp>
+#include <iapf/all.hpp>
 #include <limits>
 #include <random>
 #include <vector>
@@ -157,7 +157,7 @@ TEST_CASE("the broadphase stays exact for the paper's centre-line surface point 
        {std::pair{SurfacePointRule::centre_line, DistanceBackend::closed_form},
         std::pair{SurfacePointRule::closest_point, DistanceBackend::fcl}}) {
     sc.controller.surface_point = rule;
-    sc.controller.distance_backend = backend;
+    sc.distance_backend = backend;
     Simulator<double> reference(sc, {1, false});
     Simulator<double> culled(sc, {1, true});
     require_identical_runs(reference, culled, 60);
@@ -275,33 +275,6 @@ TEST_CASE("a grid box query visits exactly the points in the box, each once", "[
       CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());  // no duplicates
       CHECK(sorted == want);
     }
-  }
-}
-
-TEST_CASE("a box-tree range query returns exactly the boxes within the radius", "[broadphase]") {
-  std::mt19937_64 g(6);
-  std::uniform_real_distribution<double> u(-300, 300);
-  std::vector<Obstacle<double>> obs(333);
-  for (std::size_t o = 0; o < obs.size(); ++o) {
-    obs[o].shape = static_cast<ObstacleShape>(o % 3);
-    obs[o].position = {u(g), u(g), u(g)};
-    obs[o].radius = 1 + std::abs(u(g)) / 20;
-    obs[o].height = std::abs(u(g));
-  }
-  BoxTree<double> tree;
-  tree.reserve(obs.size());
-  tree.build(obs.size(), [&](std::size_t o) {
-    return o % 5 == 0 ? Box3<double>() : bounding_box(obs[o]);  // every 5th left out
-  });
-  for (int q = 0; q < 300; ++q) {
-    const Vec3<double> p(u(g), u(g), u(g));
-    const double r = std::abs(u(g)) / 5;
-    std::vector<std::size_t> got, want;
-    tree.for_each_within(p, r, [&](std::size_t o) { got.push_back(o); });
-    for (std::size_t o = 0; o < obs.size(); ++o)
-      if (o % 5 != 0 && bounding_box(obs[o]).squared_distance(p) <= r * r) want.push_back(o);
-    std::sort(got.begin(), got.end());
-    CHECK(got == want);
   }
 }
 

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "iapf/controller.hpp"
-#include "iapf/graph.hpp"
+#include "iapf/sim/graph.hpp"
 #include "iapf/obstacles.hpp"
-#include "iapf/proximity.hpp"
-#include "iapf/scenario.hpp"
+#include "iapf/sim/proximity.hpp"
+#include "iapf/sim/scenario.hpp"
 #include "iapf/types.hpp"
 
 namespace iapf {

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "iapf/metrics.hpp"
-#include "iapf/simulator.hpp"
+#include "iapf/sim/metrics.hpp"
+#include "iapf/sim/simulator.hpp"
 
 using namespace iapf;
 
