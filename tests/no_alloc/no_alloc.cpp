@@ -1,48 +1,19 @@
-// Proof that a control step and a simulator step allocate nothing after set-up (STYLE habit 3):
-// Eigen's run-time malloc check (EIGEN_RUNTIME_NO_MALLOC) plus a global counting operator new.
-// Its own executable, because EIGEN_RUNTIME_NO_MALLOC must be defined in every translation unit
-// that includes Eigen, and a replaced operator new is global to the program.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <atomic>
+// Proof that a simulator step allocates nothing after set-up (STYLE habit 3): Eigen's run-time
+// malloc check (EIGEN_RUNTIME_NO_MALLOC) plus a global counting operator new, both from
+// counting_allocator.hpp. The controller alone (iapf::core, Eigen only) has its own proof,
+// no_alloc_core.cpp, which also builds for the ARM targets. Its own executable, because
+// EIGEN_RUNTIME_NO_MALLOC must be defined in every translation unit that includes Eigen, and a
+// replaced operator new is global to the program.
+#if defined(NDEBUG)
+#error "no_alloc.cpp must be built with assertions on (-UNDEBUG): Eigen's EIGEN_RUNTIME_NO_MALLOC check is an eigen_assert, which NDEBUG removes, and Eigen's std::malloc is invisible to the counting operator new, so with NDEBUG this proof would pass without checking Eigen"
+#endif
+#include "counting_allocator.hpp"  // first: defines EIGEN_RUNTIME_NO_MALLOC before Eigen
+
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 
 #include "iapf/all.hpp"
 
-static std::atomic<long> g_news{0};
-
-// GCC 12 warns that free() pairs with a "mismatched" new: both are ours, and both use malloc.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-void* operator new(std::size_t n) {
-  ++g_news;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_news;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-// The nothrow forms too (std::stable_sort's temporary buffer uses them): otherwise the library's
-// own operator new would pair with our free-based delete.
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_news;
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_news;
-  return std::malloc(n ? n : 1);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using iapf_test::g_news;
 
 namespace {
 
@@ -187,15 +158,7 @@ int main() {
                      iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
                      iapf::Algorithm::iapf_consensus, {2, true}, kSwarmSteps);
   // The counter itself must see allocations, or the check above proves nothing.
-  const long before = g_news.load();
-  {
-    std::vector<int> v(16);
-    (void)v;
-  }
-  if (g_news.load() == before) {
-    std::printf("counting operator new is not active\n");
-    ok = false;
-  }
+  ok &= iapf_test::counter_is_live();
   std::printf(ok ? "no allocation in any step\n" : "FAILED\n");
   return ok ? 0 : 1;
 }
