@@ -60,6 +60,20 @@ if(NOT MSVC)
 endif()
 
 # ---------------------------------------------------------------------------------------------
+# Documentation that must stay true (label "docs"): the README's code is examples/embedding.cpp
+# verbatim, which install_consumer builds against iapf::core.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs.readme_snippet
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py"
+            "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(docs.readme_snippet PROPERTIES LABELS docs TIMEOUT 60)
+else()
+  message(SEND_ERROR "iapf: the tests need python3 (docs.*, cli.*, schema.*): install python3 "
+                     "or configure with -DIAPF_BUILD_TESTS=OFF")
+endif()
+
+# ---------------------------------------------------------------------------------------------
 # No-allocation proof (STYLE habit 3): its own program, since EIGEN_RUNTIME_NO_MALLOC must hold in
 # every translation unit and its counting operator new is global. Exit status 0 = no allocation.
 iapf_watch_file(_iapf_has_no_alloc "${CMAKE_CURRENT_SOURCE_DIR}/no_alloc/no_alloc.cpp")

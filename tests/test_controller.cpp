@@ -304,7 +304,7 @@ TEMPLATE_TEST_CASE(
     o.shape = shape;
     Obstacle<S> odd = o;
     odd.height = nan;
-    CHECK(validate(odd) == nullptr);
+    CHECK(validate(odd).empty());
     CHECK(run({odd}).acceleration == run({o}).acceleration);
   }
 }

@@ -608,7 +608,7 @@ TEMPLATE_TEST_CASE(
   tr.moving = true;
   tr.end = Vec3<S>(25, 120, 95);
   tr.speed = S(5);
-  REQUIRE(iapf::validate(tr) == nullptr);
+  REQUIRE(iapf::validate(tr).empty());
 
   const Vec3<S> delta = tr.end - tr.body.position;
   const S duration = delta.norm() / tr.speed;  // 95 sqrt(2) / 5 = 26.87 s
@@ -669,7 +669,7 @@ TEMPLATE_TEST_CASE(
   }
   tr.moving = true;
   tr.end = tr.body.position;
-  REQUIRE(iapf::validate(tr) == nullptr);
+  REQUIRE(iapf::validate(tr).empty());
   CHECK(tr.at(S(0)).position == tr.end);
   CHECK(tr.at(S(0)).velocity == Vec3<S>::Zero());
 }

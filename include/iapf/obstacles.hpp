@@ -102,11 +102,11 @@ constexpr S far_scale() noexcept {
 }
 
 // The kernels below take obstacle-local coordinates q = p - position and the origin c (the
-// position; zero in the far field) and return world coordinates c + local point. Measured reasons
-// for this shape: q arrives as three scalars in registers, not as a fresh stack object that a
-// float kernel reloads with a straddling 8-byte load; and the result goes straight into the
-// caller's return slot, never stored and re-read with other widths by a wrapper. Both patterns
-// are failed store-forwards that cost 5-10x the arithmetic (25 ns instead of 2-4 ns per query).
+// position; zero in the far field) and return world coordinates c + local point. Why this shape:
+// q arrives as three scalars in registers, not as a fresh stack object that a float kernel
+// reloads with a straddling 8-byte load; and the result goes straight into the caller's return
+// slot, never stored and re-read with other widths by a wrapper. Both patterns are failed
+// store-forwards (docs/performance.md, "Design measurements", has the figures).
 
 template <class S>
 inline SurfacePoint<S> sphere_local(S x, S y, S z, S R, const Vec3<S>& c) noexcept {

@@ -3,9 +3,9 @@
 #pragma once
 
 #define IAPF_VERSION_MAJOR 0
-#define IAPF_VERSION_MINOR 1
+#define IAPF_VERSION_MINOR 2
 #define IAPF_VERSION_PATCH 0
-#define IAPF_VERSION_STRING "0.1.0"
+#define IAPF_VERSION_STRING "0.2.0"
 
 /// One comparable number, e.g. `#if IAPF_VERSION >= 100` for 0.1.0 or later.
 #define IAPF_VERSION (IAPF_VERSION_MAJOR * 10000 + IAPF_VERSION_MINOR * 100 + IAPF_VERSION_PATCH)

@@ -1,6 +1,6 @@
 # boundary.core.<header>: one core header (include/iapf/*.hpp, fields/*.hpp) compiled alone with
-# only include/ and Eigen on the include path, without exceptions and RTTI, and its preprocessed
-# output checked: no FCL header, no threading header. So iapf::core stays Eigen only, header by
+# only include/ and Eigen on the include path, without exceptions and RTTI, and every file it
+# includes checked: no FCL header, no threading header. So iapf::core stays Eigen only, header by
 # header (a header that compiles only because another one included FCL first fails here).
 #   cmake -DCXX=... -DHEADER=iapf/controller.hpp -DINCLUDE_DIR=... -DEIGEN_DIRS=... -DWORK=... -P
 foreach(v CXX HEADER INCLUDE_DIR EIGEN_DIRS WORK)
@@ -18,30 +18,32 @@ foreach(d IN LISTS EIGEN_DIRS)
 endforeach()
 set(_flags -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic -Werror)
 
-execute_process(COMMAND "${CXX}" ${_flags} ${_inc} -fsyntax-only "${_src}"
+# One compiler run: -fsyntax-only parses the header, -H lists every file it includes on stderr
+# (one line each: dots for the depth, a space, the path).
+execute_process(COMMAND "${CXX}" ${_flags} ${_inc} -fsyntax-only -H "${_src}"
                 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${HEADER} does not compile alone with Eigen only "
                       "(-fno-exceptions -fno-rtti):\n${out}${err}")
 endif()
-
-execute_process(COMMAND "${CXX}" ${_flags} ${_inc} -E "${_src}"
-                RESULT_VARIABLE rc OUTPUT_VARIABLE pre ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "preprocessing ${HEADER} failed:\n${err}")
-endif()
-# The files the preprocessor entered, from its line markers: # <line> "<file>" ...
-string(REGEX MATCHALL "\n# [0-9]+ \"[^\"]+\"" _markers "${pre}")
+string(REGEX MATCHALL "(^|\n)\\.+ [^\n]+" _lines "${err}")
 set(_files)
-foreach(m IN LISTS _markers)
-  string(REGEX REPLACE "^\n# [0-9]+ \"([^\"]+)\"$" "\\1" f "${m}")
+foreach(l IN LISTS _lines)
+  string(REGEX REPLACE "^\n?\\.+ " "" f "${l}")
   list(APPEND _files "${f}")
 endforeach()
 list(REMOVE_DUPLICATES _files)
 list(LENGTH _files _count)
-if(_count LESS 10)
-  message(FATAL_ERROR "found only ${_count} files in the preprocessed output of ${HEADER}: "
-                      "the line-marker scan is broken")
+# The scan must see the header itself, or it is not reading the -H lines at all.
+set(_self FALSE)
+foreach(f IN LISTS _files)
+  if(f MATCHES "/${HEADER}$")
+    set(_self TRUE)
+  endif()
+endforeach()
+if(NOT _self)
+  message(FATAL_ERROR "the include list of ${HEADER} names ${_count} files but not the header "
+                      "itself: the scan of -H output is broken")
 endif()
 set(_bad)
 foreach(f IN LISTS _files)

@@ -64,8 +64,8 @@ inline bool fcl_cylinder_distance(const Vec3<S>& p, const Vec3<S>& mid_axis, S R
 /// 3e5 queries per shape and scalar, and with valgrind's heap count (same total for 1 and 2e4
 /// query rounds): 0 per query, float and double, every shape and region. The fcl::Sphere /
 /// fcl::Cylinder temporaries are stack objects (vtable, AABB); the routines touch no std::vector.
-/// Cost: 2-10x the closed form (the double routines are out-of-line in libfcl and do a full
-/// rigid-transform inverse and product).
+/// Slower than the closed form: the double routines are out-of-line in libfcl and do a full
+/// rigid-transform inverse and product (figures: docs/performance.md).
 template <class S>
 SurfacePoint<S> closest_surface_point_fcl(const Obstacle<S>& o, const Vec3<S>& p) noexcept {
   if (!detail::in_direct_range(o, p.x() - o.position.x(), p.y() - o.position.y(),

@@ -257,8 +257,7 @@ class Simulator {
   };
 
   /// The pool for steps with enough work to share (several UAV chunks, or many obstacles): below
-  /// that, waking a second thread costs more than the step (measured: 4 UAVs, 2 threads, 40x
-  /// slower per step before this rule).
+  /// that, waking a second thread costs more than the step (docs/performance.md).
   template <class F>
   void run_chunks(std::size_t chunks, F&& f) noexcept {
     if (parallel_) {
@@ -276,9 +275,8 @@ class Simulator {
   /// The controls of every UAV and, in the same pass, the per-body proximity queries.
   void compute_controls() noexcept {
     if (options_.broadphase)
-      // Columns as wide as the sensing range: a sensing query reads 3 x 3 columns. (Measured on
-      // 10 000 uniform UAVs with ~30 in range: 0.87 us per query at range, 1.3 us at range / 2,
-      // where the column overhead outweighs the fewer candidates.)
+      // Columns as wide as the sensing range: a sensing query reads 3 x 3 columns; narrower ones
+      // cost more in column overhead than they save in candidates (docs/performance.md).
       broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
     // Per-obstacle nearest UAVs feed the formation metrics (each obstacle's closest approach,
     // collisions); without them the statistics need only the clearance, found per UAV.
@@ -289,8 +287,8 @@ class Simulator {
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
         close_chunks_[c].clear();
         // With the broadphase, UAVs in the grid's spatial order: neighbouring UAVs read the same
-        // grid columns and obstacles, so memory stays in cache (measured: the random order of
-        // UAV ids made obstacle queries cache-miss bound). Each UAV's result is the same in any
+        // grid columns and obstacles, so memory stays in cache (the random order of UAV ids made
+        // obstacle queries cache-miss bound). Each UAV's result is the same in any
         // order; the close-pair lists are sorted after merging.
         const std::uint32_t* order = options_.broadphase ? broadphase_.uav_order().data() : nullptr;
         for (std::size_t k = c * kUavChunk; k < end; ++k) {

@@ -4,9 +4,8 @@
 // The horizontal plane is cut into square columns of side `cell` over the points' bounding box
 // (a dense array: at most ~4 n columns, coarser when the points are spread thin); within a
 // column the points are sorted by z. A query visits the columns that reach the query region and,
-// in each, only the run of points inside the region's z range. Measured on 10 000 uniform points
-// with ~30 within a radius-100 m query: 0.87 us per query with 100 m columns, against 2.4 us for
-// a hashed 3D grid of 50 m cells, whose cost was its ~125 cell lookups per query.
+// in each, only the run of points inside the region's z range. It replaced a hashed 3D grid, whose
+// cost was its cell lookups per query (docs/performance.md, "Design measurements").
 // Non-finite points are not stored (they are at no finite distance from anything).
 #pragma once
 
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "iapf/box.hpp"
+#include "iapf/sim/column_layout.hpp"
 #include "iapf/types.hpp"
 
 namespace iapf {
@@ -49,23 +49,10 @@ class PointGrid {
       bounds_.extend(p);
       ++stored_;
     }
-    origin_ = bounds_.empty() ? Vec3<S>::Zero() : bounds_.lo;
-    const S wx = bounds_.empty() ? S(0) : bounds_.hi.x() - bounds_.lo.x();
-    const S wy = bounds_.empty() ? S(0) : bounds_.hi.y() - bounds_.lo.y();
     // Columns of side >= cell, few enough for the reserved array: a spread-out swarm gets
     // coarser columns, never a wrong answer.
-    cell_ = cell > S(0) && std::isfinite(cell) ? cell : S(1);
-    for (;;) {
-      nx_ = columns_along(wx);
-      ny_ = columns_along(wy);
-      if (static_cast<double>(nx_) * static_cast<double>(ny_) <= static_cast<double>(max_columns_))
-        break;
-      cell_ *= S(2);
-    }
-    inv_cell_ = S(1) / cell_;
-    tolerance_ = S(64) * std::numeric_limits<S>::epsilon() *
-                 ((bounds_.empty() ? S(0) : bounds_.magnitude()) + S(2) * cell_);
-    const std::size_t columns = nx_ * ny_;
+    grid_.fit(bounds_, cell, static_cast<double>(max_columns_));
+    const std::size_t columns = grid_.columns();
 
     // Counting sort by column (stable: index order within a column), then z order per column.
     start_.assign(columns + 1, 0);
@@ -76,7 +63,8 @@ class PointGrid {
         column_[i] = kNone;
         continue;
       }
-      const std::uint32_t c = static_cast<std::uint32_t>(column_x(p.x()) * ny_ + column_y(p.y()));
+      const std::uint32_t c =
+          static_cast<std::uint32_t>(grid_.index(grid_.column_x(p.x()), grid_.column_y(p.y())));
       column_[i] = c;
       ++start_[c + 1];
     }
@@ -128,8 +116,8 @@ class PointGrid {
     if (!(box.lo.array() <= bounds_.hi.array()).all() ||
         !(bounds_.lo.array() <= box.hi.array()).all())
       return;  // disjoint from every stored point
-    const std::size_t x0 = column_x(box.lo.x()), x1 = column_x(box.hi.x());
-    const std::size_t y0 = column_y(box.lo.y()), y1 = column_y(box.hi.y());
+    const std::size_t x0 = grid_.column_x(box.lo.x()), x1 = grid_.column_x(box.hi.x());
+    const std::size_t y0 = grid_.column_y(box.lo.y()), y1 = grid_.column_y(box.hi.y());
     const double columns = static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1);
     // A column costs about as much as a few point tests: with few points, scan them all.
     if (S(4) * static_cast<S>(columns) > static_cast<S>(stored_)) {
@@ -142,8 +130,8 @@ class PointGrid {
     // [origin + c cell, origin + (c + 1) cell) up to the rounding of column_x/y(), which the
     // tolerance covers: a column is skipped only when none of its points can be within r.
     const auto gap = [&](std::size_t c, int a) {
-      const S c_lo = origin_[a] + static_cast<S>(c) * cell_ - tolerance_;
-      const S c_hi = c_lo + cell_ + S(2) * tolerance_;
+      const S c_lo = grid_.origin[a] + static_cast<S>(c) * grid_.cell - grid_.tolerance;
+      const S c_hi = c_lo + grid_.cell + S(2) * grid_.tolerance;
       return c_hi < target.lo[a] ? target.lo[a] - c_hi
                                  : (c_lo > target.hi[a] ? c_lo - target.hi[a] : S(0));
     };
@@ -154,7 +142,7 @@ class PointGrid {
       for (std::size_t y = y0; y <= y1; ++y) {
         const S gy = gap(y, 1);
         if (gx * gx + gy * gy > r2) continue;
-        const std::size_t c = x * ny_ + y;
+        const std::size_t c = grid_.index(x, y);
         const auto b = z_.begin() + start_[c], e = z_.begin() + start_[c + 1];
         // Short columns: a linear scan beats a binary search's mispredictions; long ones: not.
         auto it = b;
@@ -174,36 +162,19 @@ class PointGrid {
   const Box3<S>& bounds() const noexcept { return bounds_; }
   std::size_t size() const noexcept { return stored_; }
   /// Side of the columns actually used (>= the requested cell).
-  S cell() const noexcept { return cell_; }
+  S cell() const noexcept { return grid_.cell; }
 
  private:
   static constexpr std::uint32_t kNone = 0xffffffffu;
-
-  std::size_t columns_along(S width) const noexcept {
-    const S c = std::floor(width / cell_) + S(1);
-    if (!(c >= S(1))) return 1;  // also NaN (an infinite width over an infinite cell)
-    return c > S(1e9) ? std::size_t(1e9) : static_cast<std::size_t>(c);
-  }
-  /// Column coordinate, clamped to the grid: monotone in x, so a point inside a box lies in a
-  /// column between the columns of the box's corners.
-  std::size_t column_x(S x) const noexcept { return clamp((x - origin_.x()) * inv_cell_, nx_); }
-  std::size_t column_y(S y) const noexcept { return clamp((y - origin_.y()) * inv_cell_, ny_); }
-  static std::size_t clamp(S u, std::size_t count) noexcept {
-    const S c = std::floor(u);
-    if (!(c > S(0))) return 0;  // also NaN
-    if (c >= static_cast<S>(count - 1)) return count - 1;
-    return static_cast<std::size_t>(c);
-  }
 
   std::vector<std::uint32_t> start_;  ///< per column: first entry; size columns + 1
   std::vector<Vec3<S>> points_;       ///< positions in (column, z, index) order
   std::vector<S> z_;                  ///< their z, contiguous for the binary searches
   std::vector<std::uint32_t> index_, order_;
   std::vector<std::uint32_t> column_;  ///< per input point (build scratch)
-  std::size_t stored_ = 0, capacity_ = 0, max_columns_ = 16, nx_ = 1, ny_ = 1;
+  std::size_t stored_ = 0, capacity_ = 0, max_columns_ = 16;
+  ColumnLayout<S> grid_;
   Box3<S> bounds_;
-  Vec3<S> origin_ = Vec3<S>::Zero();
-  S cell_ = S(1), inv_cell_ = S(1), tolerance_ = S(0);
 };
 
 }  // namespace iapf
