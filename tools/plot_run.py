@@ -2,6 +2,7 @@
 """Draw the paper's figures (§5.2, Fig. 4-6) and a metrics overview from one iapf_sim run.
 
     plot_run.py RUN_DIR [--out DIR] [--title T] [--prefix P] [--only fig4,fig5,fig6,metrics]
+                [--format png|svg|pdf] [--dpi N]
 
 Reads RUN_DIR/{trajectories,obstacles,metrics,pairs}.csv and RUN_DIR/summary.json (all written by
 iapf_sim) and writes, into --out (default RUN_DIR):
@@ -11,9 +12,12 @@ iapf_sim) and writes, into --out (default RUN_DIR):
   fig6_velocity.png           vx, vy, vz of every UAV vs t
   metrics.png                 formation / velocity error, separation, clearance, V(t)
 
-each name preceded by --prefix (e.g. "diamond_A4_"). Needs matplotlib (scripts/setup-python.sh
-makes .venv/ with it). Headless: the Agg backend. Exit 0 when every figure was written, 2 on
-missing or unreadable input (the message names the file).
+each name preceded by --prefix (e.g. "diamond_A4_"). --format svg or pdf writes vector figures
+(same names, .svg / .pdf; the 3D surfaces are vector polygons too); --dpi sets the PNG resolution
+(default 100, i.e. 1600 px wide for fig4) and that of the few rasterised parts of a PDF/SVG.
+Times in labels and legends are rounded to 0.1 s. Needs matplotlib (scripts/setup-python.sh makes
+.venv/ with it). Headless: the Agg backend. Exit 0 when every figure was written, 2 on missing or
+unreadable input (the message names the file).
 """
 import argparse
 import csv
@@ -37,6 +41,20 @@ except ImportError as e:  # pragma: no cover - depends on the environment
 FIGURES = ("fig4", "fig5", "fig6", "metrics")
 FILE_NAMES = {"fig4": "fig4_trajectories.png", "fig5": "fig5_relative_position.png",
               "fig6": "fig6_velocity.png", "metrics": "metrics.png"}
+FORMATS = ("png", "svg", "pdf")
+DEFAULT_DPI = 100
+
+
+def file_name(key, fmt="png"):
+    """FILE_NAMES[key] with the extension of `fmt`."""
+    return os.path.splitext(FILE_NAMES[key])[0] + "." + fmt
+
+
+def fmt_time(t):
+    """A time for a label or legend: rounded to 0.1 s (the summary's times have the step's
+    digits, e.g. 75.15, and recorded times may carry float noise)."""
+    return f"{t:.1f}"
+
 
 # The columns each file must have (iapf_sim's run directory format, README.md).
 COLUMNS = {
@@ -284,7 +302,7 @@ def snapshot_times(run):
     return out
 
 
-def fig4(run, title, path):
+def fig4(run, title, path, dpi=DEFAULT_DPI):
     fig = plt.figure(figsize=(16, 8.2))
     ax = fig.add_axes([-0.03, 0.06, 0.64, 0.9], projection="3d")
     ax2 = fig.add_axes([0.60, 0.14, 0.37, 0.74])
@@ -328,7 +346,7 @@ def fig4(run, title, path):
             draw_obstacle_3d(ax, ob, c[i], MOVING_COLOUR, a, n=16)
             ax2.add_patch(Circle(c[i, :2], ob["radius"], facecolor=MOVING_COLOUR, alpha=a * 0.6,
                                  edgecolor=MOVING_COLOUR, lw=1))
-            ax2.annotate(f"t={s:g} s", c[i, :2] + ob["radius"] * 0.75, fontsize=8,
+            ax2.annotate(f"t={fmt_time(s)} s", c[i, :2] + ob["radius"] * 0.75, fontsize=8,
                          color=MOVING_COLOUR)
             ex = obstacle_extent(ob, c[i])
             lo = np.minimum(lo, [e[0] for e in ex])
@@ -368,7 +386,7 @@ def fig4(run, title, path):
             ax2.plot(p[0], p[1], "D", color=col, mec="k", mew=0.5, ms=4)
         if run.moving:
             top = max(pos.values(), key=lambda q: q[2])
-            ax.text(top[0], top[1], top[2] + 8, f"t={s:g} s", fontsize=7)
+            ax.text(top[0], top[1], top[2] + 8, f"t={fmt_time(s)} s", fontsize=7)
 
     # equal scale on all axes
     lo = np.floor(np.minimum(lo, [np.inf, np.inf, 0.0]) / 10) * 10
@@ -397,7 +415,7 @@ def fig4(run, title, path):
     handles += [Line2D([], [], ls="", marker="o", color="w", mec="k", label="start"),
                 Line2D([], [], ls="", marker="*", color="w", mec="k", ms=12, label="target"),
                 Line2D([], [], ls="", marker="D", color="w", mec="k", ms=5,
-                       label="UAVs at " + ", ".join(f"{s:g}" for s in snaps) + " s"),
+                       label="UAVs at " + ", ".join(fmt_time(s) for s in snaps) + " s"),
                 Patch(facecolor=STATIC_COLOUR, alpha=0.5, label="static obstacle")]
     if run.moving:
         handles += [Patch(facecolor=MOVING_COLOUR, alpha=0.5, label="moving obstacle at the same times"),
@@ -405,7 +423,7 @@ def fig4(run, title, path):
     fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6), fontsize=9,
                frameon=False)
     fig.suptitle(f"{title}: formation trajectories (cf. paper Fig. 4)", fontsize=13)
-    save(fig, path)
+    save(fig, path, dpi)
 
 
 def overlap_width(i, n, thin=1.2, step=0.7):
@@ -470,7 +488,8 @@ def time_markers(ax, run, which, label=True):
     if "consensus" in which and isinstance(s.get("velocity_consensus_time"), (int, float)):
         items.append((s["velocity_consensus_time"], "tab:purple", "-.", "velocity consensus"))
     for t, col, ls, lab in items:
-        ax.axvline(t, color=col, ls=ls, lw=1.3, label=f"{lab} ({t:g} s)" if label else None)
+        ax.axvline(t, color=col, ls=ls, lw=1.3,
+                   label=f"{lab} ({fmt_time(t)} s)" if label else None)
 
 
 def shade_moving(ax, run, label=True):
@@ -482,7 +501,7 @@ def shade_moving(ax, run, label=True):
         first = False
 
 
-def fig5(run, title, path):
+def fig5(run, title, path, dpi=DEFAULT_DPI):
     fig, axes = plt.subplots(2, 1, figsize=(12, 8.5), sharex=True)
     for panel, (ax, key, ekey, ylabel) in enumerate(zip(
             axes, ("distance", "height_difference"),
@@ -517,10 +536,10 @@ def fig5(run, title, path):
     axes[1].set_xlabel("t [s]")
     fig.suptitle(f"{title}: relative position of the UAV pairs (cf. paper Fig. 5)", fontsize=13)
     fig.tight_layout()
-    save(fig, path)
+    save(fig, path, dpi)
 
 
-def fig6(run, title, path):
+def fig6(run, title, path, dpi=DEFAULT_DPI):
     fig, axes = plt.subplots(3, 1, figsize=(12, 9.5), sharex=True)
     for panel, (ax, comp) in enumerate(zip(axes, ("vx", "vy", "vz"))):
         for i, uav in enumerate(run.uavs):
@@ -535,10 +554,10 @@ def fig6(run, title, path):
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{title}: velocity components (cf. paper Fig. 6)", fontsize=13)
     fig.tight_layout()
-    save(fig, path)
+    save(fig, path, dpi)
 
 
-def fig_metrics(run, title, path):
+def fig_metrics(run, title, path, dpi=DEFAULT_DPI):
     m = run.metrics
     t = m["t"]
     fig, axes = plt.subplots(5, 1, figsize=(12, 13), sharex=True)
@@ -609,7 +628,7 @@ def fig_metrics(run, title, path):
             ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
     fig.suptitle(f"{title}: run metrics", fontsize=13)
     fig.tight_layout()
-    save(fig, path)
+    save(fig, path, dpi)
 
 
 def clearance_axis(ax, y, label):
@@ -624,17 +643,29 @@ def clearance_axis(ax, y, label):
         ax.axhline(0, color="k", lw=1, label="surface (inside below 0)")
 
 
-def save(fig, path):
-    # No 'Software' metadata: the same input gives the same bytes whatever the patch version.
-    fig.savefig(path, dpi=100, metadata={"Software": None})
+# Metadata that would make the bytes depend on the date or the matplotlib version, per format.
+_NO_METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None},
+                "pdf": {"Creator": None, "Producer": None, "CreationDate": None}}
+
+
+def save(fig, path, dpi=DEFAULT_DPI):
+    """Writes fig in the format of path's extension (png, svg or pdf). The same input gives the
+    same bytes whatever the date or the patch version (no date or software metadata; fixed SVG
+    ids)."""
+    fmt = os.path.splitext(path)[1].lstrip(".").lower() or "png"
+    with plt.rc_context({"svg.hashsalt": "iapf", "pdf.compression": 6}):
+        fig.savefig(path, dpi=dpi, format=fmt, metadata=_NO_METADATA.get(fmt))
     plt.close(fig)
 
 
 DRAW = {"fig4": fig4, "fig5": fig5, "fig6": fig6, "metrics": fig_metrics}
 
 
-def plot(run_dir, out_dir=None, title=None, prefix="", only=FIGURES):
-    """Writes the figures in `only`; returns their paths. Raises InputError on bad input."""
+def plot(run_dir, out_dir=None, title=None, prefix="", only=FIGURES, fmt="png", dpi=DEFAULT_DPI):
+    """Writes the figures in `only` as `fmt` (png, svg, pdf); returns their paths. Raises
+    InputError on bad input."""
+    if fmt not in FORMATS:
+        raise InputError(f"unknown format {fmt!r}; choose from {', '.join(FORMATS)}")
     run = Run(run_dir)
     out_dir = out_dir or run_dir
     os.makedirs(out_dir, exist_ok=True)
@@ -642,8 +673,8 @@ def plot(run_dir, out_dir=None, title=None, prefix="", only=FIGURES):
     paths = []
     with plt.rc_context({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10}):
         for key in only:
-            path = os.path.join(out_dir, prefix + FILE_NAMES[key])
-            DRAW[key](run, title, path)
+            path = os.path.join(out_dir, prefix + file_name(key, fmt))
+            DRAW[key](run, title, path, dpi)
             paths.append(path)
     return paths
 
@@ -653,18 +684,26 @@ def main(argv=None):
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog=__doc__.split("\n\n", 1)[1])
     ap.add_argument("run_dir", metavar="RUN_DIR", help="directory written by iapf_sim --out")
-    ap.add_argument("--out", metavar="DIR", help="where to write the PNGs (default: RUN_DIR)")
+    ap.add_argument("--out", metavar="DIR", help="where to write the figures (default: RUN_DIR)")
     ap.add_argument("--title", metavar="T", help="figure title (default: scenario, algorithm)")
-    ap.add_argument("--prefix", default="", metavar="P", help="prefix of every PNG file name")
+    ap.add_argument("--prefix", default="", metavar="P", help="prefix of every file name")
     ap.add_argument("--only", default=",".join(FIGURES), metavar="LIST",
                     help=f"comma-separated subset of {','.join(FIGURES)} (default: all)")
+    ap.add_argument("--format", default="png", choices=FORMATS,
+                    help="png (default), or svg / pdf for vector figures")
+    ap.add_argument("--dpi", type=float, default=DEFAULT_DPI, metavar="N",
+                    help=f"resolution of PNGs (and of rasterised parts of SVG/PDF), "
+                         f"default {DEFAULT_DPI}")
     args = ap.parse_args(argv)
+    if not (math.isfinite(args.dpi) and 10 <= args.dpi <= 1200):
+        ap.error(f"--dpi: {args.dpi:g} is not between 10 and 1200")
     only = [s.strip() for s in args.only.split(",") if s.strip()]
     bad = [s for s in only if s not in FIGURES]
     if bad:
         ap.error(f"--only: unknown figure(s) {', '.join(bad)}; choose from {', '.join(FIGURES)}")
     try:
-        paths = plot(args.run_dir, args.out, args.title, args.prefix, only)
+        paths = plot(args.run_dir, args.out, args.title, args.prefix, only, args.format,
+                     args.dpi)
     except InputError as e:
         print(f"plot_run: error: {e}", file=sys.stderr)
         return 2

@@ -5,7 +5,8 @@
 
 Checks every PNG: exists, PNG signature, > 20 kB, loads with matplotlib.image, not a single
 colour, pixel standard deviation > 0.05 (on 0..1), a few hundred distinct colours. Also: --only
-and --prefix write just the asked figure under the prefixed name; a run directory without
+and --prefix write just the asked figure under the prefixed name; --format svg / pdf write
+vector files (signature, size); --dpi 50 halves the PNG's pixels; a run directory without
 pairs.csv makes plot_run exit 2 with a message naming pairs.csv, and writes nothing.
 """
 import os
@@ -71,6 +72,38 @@ def main():
     c.check(p.returncode == 0, f"--only fig6 exit {p.returncode}: {p.stderr.strip()}")
     c.check(sorted(os.listdir(only)) == ["x_fig6_velocity.png"] if os.path.isdir(only) else False,
             "--only fig6 --prefix x_ writes only x_fig6_velocity.png")
+
+    # Vector figures and the resolution option.
+    for fmt, magic in (("svg", b"<?xml"), ("pdf", b"%PDF-")):
+        vec = os.path.join(out_dir, fmt)
+        p = subprocess.run([sys.executable, PLOT, run_dir, "--out", vec, "--format", fmt,
+                            "--only", "fig6,metrics"], capture_output=True, text=True)
+        c.check(p.returncode == 0, f"--format {fmt} exit {p.returncode}: {p.stderr.strip()}")
+        names = sorted(os.listdir(vec)) if os.path.isdir(vec) else []
+        c.check(names == [f"fig6_velocity.{fmt}", f"metrics.{fmt}"], f"--format {fmt}: {names}")
+        for n in names:
+            path = os.path.join(vec, n)
+            with open(path, "rb") as fh:
+                head = fh.read(2048)
+            size = os.path.getsize(path)
+            c.check(head.startswith(magic) and size > 10_000,
+                    f"{n}: starts with {magic!r}, {size} bytes > 10000")
+            if fmt == "svg":
+                c.check(b"<svg" in head, f"{n}: an <svg> element")
+    dpi = os.path.join(out_dir, "dpi50")
+    p = subprocess.run([sys.executable, PLOT, run_dir, "--out", dpi, "--only", "fig6", "--dpi",
+                        "50"], capture_output=True, text=True)
+    c.check(p.returncode == 0, f"--dpi 50 exit {p.returncode}: {p.stderr.strip()}")
+    try:
+        from matplotlib import image
+        full = image.imread(os.path.join(out_dir, "fig6_velocity.png")).shape[:2]
+        half = image.imread(os.path.join(dpi, "fig6_velocity.png")).shape[:2]
+        c.check(half == (full[0] // 2, full[1] // 2), f"--dpi 50: {half} is half of {full}")
+    except OSError as e:
+        c.check(False, f"--dpi 50: {e}")
+    p = subprocess.run([sys.executable, PLOT, run_dir, "--out", dpi, "--format", "gif"],
+                       capture_output=True, text=True)
+    c.check(p.returncode == 2, f"--format gif: exit {p.returncode} == 2 (usage error)")
 
     broken = os.path.join(out_dir, "no_pairs_run")
     shutil.copytree(run_dir, broken)
