@@ -168,6 +168,12 @@ if(IAPF_INSTALL)
     VERSION ${PROJECT_VERSION}
     COMPATIBILITY SameMajorVersion
     ARCH_INDEPENDENT)
+  # pkg-config, for builds without CMake: iapf-core (Eigen only) and iapf (with FCL). Header-only,
+  # so they go to share/pkgconfig, as eigen3.pc does.
+  foreach(_pc iapf-core iapf)
+    configure_file("${PROJECT_SOURCE_DIR}/cmake/${_pc}.pc.in" "${PROJECT_BINARY_DIR}/${_pc}.pc" @ONLY)
+    install(FILES "${PROJECT_BINARY_DIR}/${_pc}.pc" DESTINATION "${CMAKE_INSTALL_DATADIR}/pkgconfig")
+  endforeach()
   install(FILES "${PROJECT_BINARY_DIR}/iapfConfig.cmake"
                 "${PROJECT_BINARY_DIR}/iapfConfigVersion.cmake"
           DESTINATION "${IAPF_INSTALL_CMAKEDIR}")

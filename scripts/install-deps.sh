@@ -13,6 +13,8 @@ packages=(
   catch2
   libbenchmark-dev
   python3-venv
+  python3-jsonschema
+  python3-yaml
 )
 
 if [[ "${IAPF_SKIP_DEPS:-0}" == 1 ]]; then

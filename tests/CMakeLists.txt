@@ -68,6 +68,19 @@ if(Python3_Interpreter_FOUND)
     COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_snippet.py"
             "${PROJECT_SOURCE_DIR}")
   set_tests_properties(docs.readme_snippet PROPERTIES LABELS docs TIMEOUT 60)
+  # Every shipped and test scenario against schema/scenario.schema.json, and the schema rejects
+  # the invalid fixtures a schema can express (tests/schema/check_schema.py; needs Debian's
+  # python3-jsonschema and python3-yaml, which scripts/install-deps.sh installs).
+  # Debian's interpreter sees Debian's packages; a pyenv or venv python3 first on PATH may not.
+  if(EXISTS /usr/bin/python3)
+    set(_iapf_system_python /usr/bin/python3)
+  else()
+    set(_iapf_system_python "${Python3_EXECUTABLE}")
+  endif()
+  add_test(NAME schema.scenarios
+    COMMAND "${_iapf_system_python}" "${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py"
+            "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(schema.scenarios PROPERTIES LABELS schema TIMEOUT 60 SKIP_RETURN_CODE 77)
 else()
   message(SEND_ERROR "iapf: the tests need python3 (docs.*, cli.*, schema.*): install python3 "
                      "or configure with -DIAPF_BUILD_TESTS=OFF")
