@@ -17,7 +17,9 @@
 #   cli.invalid.<fixture>                        tests/cli/invalid/*.yaml: exit 2, the expected
 #                                                FILE:LINE: message, no output written
 #   cli.unwritable_out, cli.sigint               failures leave no output behind
-#   cli.threads.*                                --threads 1 and --threads 3 write the same bytes
+#   cli.threads.*                                --threads 1, 2 and 3 write the same bytes;
+#                                                cli.threads.swarm_300 is big enough (300 UAVs,
+#                                                636 obstacles) that the Simulator uses its pool
 #   cli.pairs.*                                  --pairs linked / none / all select pairs.csv rows
 #   cli.swarm_300                                a generated 300-UAV scenario end to end in seconds;
 #                                                pairs.csv (--pairs auto) holds only graph edges
@@ -26,7 +28,9 @@
 
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND)
-  message(STATUS "iapf: no python3, the cli.* tests are not added")
+  # Not a silent return: without python3 ~120 cli.* tests would vanish and the suite still pass.
+  message(SEND_ERROR "iapf: the cli.* tests need python3 (tests/cli/cli_test.py): install "
+                     "python3, or configure with -DIAPF_BUILD_CLI=OFF or -DIAPF_BUILD_TESTS=OFF")
   return()
 endif()
 
@@ -147,6 +151,12 @@ iapf_cli_test(cli.threads.diamond_crossing threads $<TARGET_FILE:iapf_sim>
               -- --duration 40)
 iapf_cli_test(cli.threads.every_step threads $<TARGET_FILE:iapf_sim> "${_cli_two}"
               "${_cli_out}/threads_two" -- --record-interval 0 --pairs all)
+# The two above fit in one chunk of 64 UAVs, so the Simulator steps them on the calling thread
+# whatever --threads says. 300 UAVs (5 chunks) and 600 more obstacles (3 chunks, 301 moving: 2
+# chunks) share every step out to the pool; every step recorded.
+iapf_cli_test(cli.threads.swarm_300 threads_swarm $<TARGET_FILE:iapf_sim>
+              "${_cli_out}/threads_swarm" 300 600 -- --record-interval 0)
+set_tests_properties(cli.threads.swarm_300 PROPERTIES TIMEOUT 300)  # three runs, ASan too
 # --pairs: linked (the diamond's 4 edges of Eq. 42), none (header only), all (every pair).
 iapf_cli_test(cli.pairs.linked run $<TARGET_FILE:iapf_sim>
               "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/pairs_linked"
@@ -178,6 +188,8 @@ iapf_cli_test(cli.graph_edges.diamond same $<TARGET_FILE:iapf_sim> "${_cli_out}/
 
 iapf_cli_test(cli.unwritable_out unwritable $<TARGET_FILE:iapf_sim> "${_cli_two}"
               "${_cli_out}/unwritable")
+# 77: root with no way to drop privileges for the read-only-directory check (reported as skipped).
+set_tests_properties(cli.unwritable_out PROPERTIES SKIP_RETURN_CODE 77)
 iapf_cli_test(cli.sigint sigint $<TARGET_FILE:iapf_sim> "${_cli_two}" "${_cli_out}/sigint")
 
 # Acceptance (issue "walking skeleton", done-when): both diamond scenarios run with every step

@@ -12,7 +12,10 @@
   cli_test.py unwritable EXE SCENARIO TMP_DIR
   cli_test.py sigint    EXE SCENARIO OUT
   cli_test.py threads   EXE SCENARIO OUT [-- iapf_sim args...]
-                        (--threads 1 and --threads 3 write byte-identical files)
+                        (--threads 1, 2 and 3 write byte-identical files)
+  cli_test.py threads_swarm EXE OUT N M [-- iapf_sim args...]
+                        (the same for a generated swarm of N UAVs and M more obstacles, big
+                        enough that the Simulator really steps it on its thread pool)
   cli_test.py same      EXE OUT A.yaml B.yaml [-- iapf_sim args... [--b args for B only...]]
                         (two descriptions of one scenario write byte-identical files)
   cli_test.py swarm     EXE OUT N
@@ -649,20 +652,48 @@ def cmd_run(exe, scenario, out_dir, rest):
 # ---------------------------------------------------------------------------------------------
 
 def parse_expectations(path):
-    exp = {"items": [], "count": None, "args": []}
-    for line in open(path):
+    """The fixture's expectations, and what is wrong with them: an empty `# expect:` would match
+    every line ("" is in every string), a missing `# expect-count:` lets extra errors go unnoticed,
+    and a misspelt or misplaced directive would be silently ignored."""
+    exp = {"items": [], "count": None, "args": [], "problems": []}
+    for number, line in enumerate(open(path), 1):
         if not line.startswith("#"):
             continue
         body = line[1:].strip()
+        where = "%s:%d" % (path, number)
         if body.startswith("expect:"):
-            exp["items"].append([body[len("expect:"):].strip(), None])
+            text = body[len("expect:"):].strip()
+            if not text:
+                exp["problems"].append("%s: empty '# expect:' (it would match any line)" % where)
+            exp["items"].append([text, None])
         elif body.startswith("expect-line:"):
-            if exp["items"]:
-                exp["items"][-1][1] = int(body[len("expect-line:"):])
+            value = body[len("expect-line:"):].strip()
+            if not exp["items"]:
+                exp["problems"].append("%s: '# expect-line:' before any '# expect:'" % where)
+            elif exp["items"][-1][1] is not None:
+                exp["problems"].append("%s: a second '# expect-line:' for one '# expect:'" % where)
+            elif not re.fullmatch(r"[1-9]\d*", value):
+                exp["problems"].append("%s: '# expect-line: %s' is not a line number" % (where, value))
+            else:
+                exp["items"][-1][1] = int(value)
         elif body.startswith("expect-count:"):
-            exp["count"] = int(body[len("expect-count:"):])
+            value = body[len("expect-count:"):].strip()
+            if exp["count"] is not None:
+                exp["problems"].append("%s: a second '# expect-count:'" % where)
+            elif not re.fullmatch(r"[1-9]\d*", value):
+                exp["problems"].append("%s: '# expect-count: %s' is not a count >= 1" % (where, value))
+            else:
+                exp["count"] = int(value)
         elif body.startswith("args:"):
             exp["args"] = body[len("args:"):].split()
+        elif re.match(r"(expect|args)", body, re.I):
+            exp["problems"].append("%s: unknown directive %r (expected 'expect:', 'expect-line:', "
+                                   "'expect-count:' or 'args:')" % (where, body))
+    if not exp["items"]:
+        exp["problems"].append("%s: no '# expect:' line" % path)
+    if exp["count"] is None:
+        exp["problems"].append("%s: no '# expect-count: N' line (every fixture pins its error count)"
+                               % path)
     return exp
 
 
@@ -671,7 +702,9 @@ def cmd_invalid(exe, out_root, fixtures):
     for fx in fixtures:
         name = os.path.splitext(os.path.basename(fx))[0]
         exp = parse_expectations(fx)
-        if not check(exp["items"] or exp["count"], "%s: no '# expect:' line" % fx):
+        for problem in exp["problems"]:
+            check(False, problem)
+        if exp["problems"]:
             continue
         out_dir = os.path.join(out_root, name)
         shutil.rmtree(out_dir, ignore_errors=True)
@@ -689,13 +722,15 @@ def cmd_invalid(exe, out_root, fixtures):
             hit = [l for l in lines if text in l and (prefix is None or l.startswith(prefix))]
             check(hit, "%s: no stderr line %s contains %r%s"
                   % (name, "starting with %r" % prefix if prefix else "", text, show(rc, out, err)))
-        if exp["count"] is not None:
-            want = "iapf_sim: %d error%s in %s" % (exp["count"], "" if exp["count"] == 1 else "s", fx)
-            check(want in err, "%s: stderr lacks %r%s" % (name, want, show(rc, out, err)))
-        # Every error line has the documented shape.
+        want = "iapf_sim: %d error%s in %s" % (exp["count"], "" if exp["count"] == 1 else "s", fx)
+        check(want in err, "%s: stderr lacks %r%s" % (name, want, show(rc, out, err)))
+        # Every error line has the documented shape, and there are as many as the count says.
         for l in lines[:-1]:
             check(re.match(r"^(%s:\d+:\d+|%s|--\S+.*?): error: " % (re.escape(fx), re.escape(fx)), l),
                   "%s: malformed error line %r" % (name, l))
+        check(len(lines) - 1 == exp["count"],
+              "%s: %d error lines, expected %d (# expect-count)%s"
+              % (name, len(lines) - 1, exp["count"], show(rc, out, err)))
         check(lines and lines[-1].startswith("iapf_sim: ") and "nothing was simulated" in lines[-1],
               "%s: last stderr line should say nothing was simulated%s" % (name, show(rc, out, err)))
         check(not os.path.exists(os.path.join(out_dir, "trajectories.csv")),
@@ -716,18 +751,47 @@ def cmd_unwritable(exe, scenario, tmp_dir):
     rc, out, err = run([exe, scenario, "--quiet", "--out", blocker])
     check(rc == 1, "--out FILE: exit status %d, expected 1%s" % (rc, show(rc, out, err)))
     check("cannot create the output directory " + blocker in err, "--out FILE: no clear error%s" % show(rc, out, err))
-    # A directory we cannot write into (skipped as root, who can write anywhere).
-    if hasattr(os, "geteuid") and os.geteuid() != 0:
-        ro = os.path.join(tmp_dir, "read_only")
-        os.makedirs(ro, exist_ok=True)
-        os.chmod(ro, 0o555)
-        try:
-            rc, out, err = run([exe, scenario, "--quiet", "--out", ro])
-            check(rc == 1, "--out READ_ONLY: exit status %d, expected 1%s" % (rc, show(rc, out, err)))
-            check("trajectories.csv.tmp" in err, "--out READ_ONLY: no clear error%s" % show(rc, out, err))
-            check(os.listdir(ro) == [], "--out READ_ONLY: left files %s" % os.listdir(ro))
-        finally:
-            os.chmod(ro, 0o755)
+    # A directory we cannot write into. Root writes anywhere, so as root the run drops to an
+    # unprivileged user (setpriv, else runuser) instead of skipping the check; without either the
+    # case exits 77 (SKIP_RETURN_CODE), which scripts/ctest-skips.sh reports.
+    ro = os.path.join(tmp_dir, "read_only")
+    os.makedirs(ro, exist_ok=True)
+    os.chmod(ro, 0o555)
+    as_user = unprivileged_prefix()
+    if as_user is None:
+        print("SKIP: --out READ_ONLY: running as root and neither setpriv nor runuser can drop "
+              "privileges, so a read-only directory is writable")
+        return 77
+    try:
+        cmd = as_user + [exe, scenario, "--quiet", "--out", ro]
+        rc, out, err = run(cmd)
+        label = "--out READ_ONLY (%s)" % " ".join(cmd)
+        check(rc == 1, "%s: exit status %d, expected 1%s" % (label, rc, show(rc, out, err)))
+        check("trajectories.csv.tmp" in err, "%s: no clear error%s" % (label, show(rc, out, err)))
+        check(os.listdir(ro) == [], "%s: left files %s" % (label, os.listdir(ro)))
+    finally:
+        os.chmod(ro, 0o755)
+    return 0
+
+
+def unprivileged_prefix():
+    """[] when not root; as root, a command prefix that runs as the user nobody (None if there is
+    no way to): the read-only-directory check needs a user the permissions apply to."""
+    if not hasattr(os, "geteuid") or os.geteuid() != 0:
+        return []
+    try:
+        import pwd
+        nobody = pwd.getpwnam("nobody")
+    except (ImportError, KeyError):
+        return None
+    setpriv = shutil.which("setpriv")
+    if setpriv:
+        return [setpriv, "--reuid=%d" % nobody.pw_uid, "--regid=%d" % nobody.pw_gid,
+                "--clear-groups", "--"]
+    runuser = shutil.which("runuser")
+    if runuser:
+        return [runuser, "-u", "nobody", "--"]
+    return None
 
 
 def cmd_sigint(exe, scenario, out_dir):
@@ -769,10 +833,12 @@ def comparable_stdout(out, out_dir):
     return "\n".join(lines)
 
 
-def cmd_threads(exe, scenario, out_root, extra):
+def cmd_threads(exe, scenario, out_root, extra, thread_counts=("1", "2", "3")):
+    """Every output file, and the terminal summary up to the wall time, is the same bytes with
+    each of thread_counts as with the first."""
     files = ["trajectories.csv", "obstacles.csv", "metrics.csv", "pairs.csv", "summary.json"]
     runs = []
-    for threads in ("1", "3"):
+    for threads in thread_counts:
         out_dir = os.path.join(out_root, "threads_" + threads)
         shutil.rmtree(out_dir, ignore_errors=True)
         cmd = [exe, scenario, "--quiet", "--out", out_dir, "--threads", threads] + extra
@@ -783,15 +849,34 @@ def cmd_threads(exe, scenario, out_root, extra):
         for f in files:
             with open(os.path.join(out_dir, f), "rb") as fh:
                 data[f] = fh.read()
-        runs.append((data, comparable_stdout(out, out_dir)))
-    (a, out_a), (b, out_b) = runs
+        runs.append((threads, data, comparable_stdout(out, out_dir)))
+    first, a, out_a = runs[0]
     # summary.json records no wall-clock time (if it ever does, it must be excluded here).
     js = json.loads(a["summary.json"])
     check(not any("wall" in k for k in js), "summary.json has a wall-clock key: %s" % list(js))
-    for f in files:
-        check(len(a[f]) > 0 and a[f] == b[f], "%s differs between --threads 1 and --threads 3" % f)
     check(a["pairs.csv"].count(b"\n") > 1, "pairs.csv has no rows: the comparison is empty")
-    check(out_a == out_b, "the terminal summaries differ beyond the wall time:\n%s\n---\n%s" % (out_a, out_b))
+    for threads, b, out_b in runs[1:]:
+        for f in files:
+            check(len(a[f]) > 0 and a[f] == b[f],
+                  "%s differs between --threads %s and --threads %s" % (f, first, threads))
+        check(out_a == out_b, "the terminal summaries differ beyond the wall time (--threads %s "
+              "and %s):\n%s\n---\n%s" % (first, threads, out_a, out_b))
+
+
+def cmd_threads_swarm(exe, out_root, n, m, extra):
+    """--threads 1, 2 and 3 on a generated swarm big enough for the Simulator to use its pool:
+    it shares a step out only with >= 2 chunks of 64 UAVs or >= 4 chunks of 256 obstacles
+    (include/iapf/sim/simulator.hpp), so the small cli.threads.* scenarios run on one thread
+    whatever --threads says. n UAVs (n > 64) and m extra obstacles, half of them moving (m > 256
+    puts the per-obstacle work and the moving obstacles' updates in several chunks too)."""
+    n, m = int(n), int(m)
+    check(n > 64, "threads_swarm: %d UAVs fit in one chunk of 64: the pool would not run" % n)
+    os.makedirs(out_root, exist_ok=True)
+    text, _ = swarm_yaml(n, extra_obstacles=m)
+    scenario = os.path.join(out_root, "swarm_%d_%d.yaml" % (n, m))
+    with open(scenario, "w") as f:
+        f.write(text)
+    cmd_threads(exe, scenario, out_root, extra)
 
 
 def cmd_same(exe, out_root, scenario_a, scenario_b, common, only_b):
@@ -826,9 +911,11 @@ def cmd_same(exe, out_root, scenario_a, scenario_b, common, only_b):
     check(out_a == out_b, "the terminal summaries differ:\n%s\n---\n%s" % (out_a, out_b))
 
 
-def swarm_yaml(n):
+def swarm_yaml(n, extra_obstacles=0):
     """n UAVs on a grid 8 m apart flying +x in formation past a field of small spheres placed in
-    the grid's gaps (within d_omax of the UAVs from the start); a ring graph i +- 1, i +- 2."""
+    the grid's gaps (within d_omax of the UAVs from the start); a ring graph i +- 1, i +- 2.
+    extra_obstacles: that many more small spheres in two rows beside the swarm's path, 1.5 m
+    apart from x = -150 m: static ones at y = 100, moving ones (slowly, in +z) at y = -100."""
     cols = 20
     lines = [
         "name: swarm_%d" % n,
@@ -869,6 +956,13 @@ def swarm_yaml(n):
             y = 8.0 * r - 4.0 * (rows - 1) + 4.0
             lines.append("  - {type: sphere, position: [%g, %g, 40], radius: 2}" % (x, y))
     lines.append("  - {type: sphere, position: [90, 0, 40], radius: 5, motion: {to: [90, 80, 40], speed: 3}}")
+    for k in range(extra_obstacles):
+        x, y = -150.0 + 1.5 * (k // 2), 100.0 if k % 2 == 0 else -100.0
+        if k % 2 == 0:
+            lines.append("  - {type: sphere, position: [%g, %g, 40], radius: 0.5}" % (x, y))
+        else:
+            lines.append("  - {type: sphere, position: [%g, %g, 40], radius: 0.5, "
+                         "motion: {to: [%g, %g, 80], speed: 1}}" % (x, y, x, y))
     pairs = sorted((a + 1, b + 1) for a, b in edges)
     return "\n".join(lines) + "\n", pairs
 
@@ -923,12 +1017,16 @@ def main(argv):
     elif cmd == "invalid":
         cmd_invalid(exe, rest[0], rest[1:])
     elif cmd == "unwritable":
-        cmd_unwritable(exe, rest[0], rest[1])
+        if cmd_unwritable(exe, rest[0], rest[1]) == 77 and not failures:
+            return 77
     elif cmd == "sigint":
         cmd_sigint(exe, rest[0], rest[1])
     elif cmd == "threads":
         extra = rest[3:] if len(rest) > 2 and rest[2] == "--" else []
         cmd_threads(exe, rest[0], rest[1], extra)
+    elif cmd == "threads_swarm":
+        extra = rest[4:] if len(rest) > 3 and rest[3] == "--" else []
+        cmd_threads_swarm(exe, rest[0], rest[1], rest[2], extra)
     elif cmd == "same":
         extra = rest[3:]
         common = extra[1:] if extra[:1] == ["--"] else []

@@ -12,3 +12,4 @@ graph:
   adjacency:
     - [0, 1]
     - [1, 0, 0]
+# expect-count: 1

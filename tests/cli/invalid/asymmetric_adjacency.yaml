@@ -12,3 +12,4 @@ graph:
   adjacency:
     - [0, 2]
     - [1, 0]
+# expect-count: 1

@@ -6,3 +6,4 @@ uavs:
     target: [50, 0, 10]
 obstacles:
   - {type: cylinder, position: [25, 20, 0], radius: 2}
+# expect-count: 1

@@ -6,3 +6,4 @@ time: {dt: 0.05, duration: 0.01}
 uavs:
   - position: [0, 0, 10]
     target: [50, 0, 10]
+# expect-count: 1

@@ -11,3 +11,4 @@ uavs:
     offset: [0, 10, 0]
 graph:
   edges: []
+# expect-count: 1

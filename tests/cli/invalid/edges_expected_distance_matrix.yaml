@@ -12,3 +12,4 @@ uavs:
 graph:
   edges: [[1, 2, 1]]
   expected_distance: [[0, 40], [40, 0]]
+# expect-count: 1

@@ -11,3 +11,4 @@ uavs:
     offset: [0, 10, 0]
 graph:
   edges: [[0, 1, 2.0]]
+# expect-count: 1

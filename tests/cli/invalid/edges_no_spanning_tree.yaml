@@ -17,3 +17,4 @@ graph:
   edges:
     - [2, 1, 1]
     - [2, 3, 1]
+# expect-count: 1

@@ -12,3 +12,4 @@ uavs:
 graph:
   edges:
     - [1.5, 2, 1]
+# expect-count: 1

@@ -13,3 +13,4 @@ graph:
   edges:
     - [1, 2, 1]
     - [2, 2, 1]
+# expect-count: 1

@@ -12,3 +12,4 @@ uavs:
 graph:
   edges:
     - [1, 2, 1, 0]
+# expect-count: 1

@@ -3,3 +3,4 @@
 # expect-line: 5
 name: empty_uavs
 uavs:
+# expect-count: 1

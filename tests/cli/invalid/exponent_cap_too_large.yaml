@@ -7,3 +7,4 @@ controller:
 uavs:
   - position: [0, 0, 10]
     target: [50, 0, 10]
+# expect-count: 1

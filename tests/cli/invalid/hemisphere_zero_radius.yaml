@@ -9,3 +9,4 @@ obstacles:
   - type: hemisphere
     position: [25, 20, 0]
     radius: 0
+# expect-count: 1

@@ -6,3 +6,4 @@ dynamics: {max_speed: .inf}
 uavs:
   - position: [0, 0, 10]
     target: [50, 0, 10]
+# expect-count: 1

@@ -5,3 +5,4 @@ name: inf_target
 uavs:
   - position: [0, 0, 10]
     target: [-.inf, 0, 10]
+# expect-count: 1

@@ -10,3 +10,4 @@ uavs:
     offset: [0, 5, 0]
 graph:
   undirected: true
+# expect-count: 1

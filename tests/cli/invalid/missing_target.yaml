@@ -4,3 +4,4 @@
 name: missing_target
 uavs:
   - position: [0, 0, 10]
+# expect-count: 1

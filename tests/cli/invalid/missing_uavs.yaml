@@ -3,3 +3,4 @@
 # expect-line: 4
 name: missing_uavs
 time: {dt: 0.05, duration: 10}
+# expect-count: 1

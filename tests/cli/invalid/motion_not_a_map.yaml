@@ -7,3 +7,4 @@ uavs:
     target: [50, 0, 10]
 obstacles:
   - {type: sphere, position: [25, 20, 10], radius: 2, motion: fast}
+# expect-count: 1

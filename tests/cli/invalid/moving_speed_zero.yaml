@@ -10,3 +10,4 @@ obstacles:
     position: [25, 20, 10]
     radius: 2
     motion: {to: [25, -20, 10], speed: 0}
+# expect-count: 1

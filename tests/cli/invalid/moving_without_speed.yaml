@@ -9,3 +9,4 @@ obstacles:
     position: [25, 20, 10]
     radius: 2
     motion: {to: [25, -20, 10]}
+# expect-count: 1

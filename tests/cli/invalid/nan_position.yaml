@@ -5,3 +5,4 @@ name: nan_position
 uavs:
   - position: [0, .nan, 10]
     target: [50, 0, 10]
+# expect-count: 1

@@ -9,3 +9,4 @@ obstacles:
   - type: sphere
     radius: -3
     position: [25, -20, 10]
+# expect-count: 1

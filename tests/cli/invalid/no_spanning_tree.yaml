@@ -10,3 +10,4 @@ uavs:
     offset: [0, 5, 0]
 graph:
   adjacency: [[0, 0], [0, 0]]
+# expect-count: 1

@@ -13,3 +13,4 @@ graph:
   adjacency:
     - [1, 1]
     - [1, 0]
+# expect-count: 1

@@ -2,3 +2,4 @@
 # expect-line: 3
 - position: [0, 0, 10]
   target: [50, 0, 10]
+# expect-count: 1

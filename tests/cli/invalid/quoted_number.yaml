@@ -5,3 +5,4 @@ dynamics: {max_speed: "10"}
 uavs:
   - position: [0, 0, 10]
     target: [50, 0, 10]
+# expect-count: 1

@@ -6,3 +6,4 @@ uavs:
     target: [50, 0, 10]
 obstacles:
   - {type: cylinder, position: [25, 0, 0], radius: 3, height: 30}
+# expect-count: 1

@@ -5,3 +5,4 @@ uavs:
   - position: [0, 0, 10
     target: [50, 0, 10]
 graph: {adjacency: [[0]]}
+# expect-count: 1

@@ -6,3 +6,4 @@
 uavs:
   - position: [0, 0, 10]
     target: [50, 0, 10]
+# expect-count: 1

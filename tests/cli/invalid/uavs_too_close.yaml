@@ -15,3 +15,4 @@ uavs:
     offset: [0, 15, 0]
 graph:
   adjacency: [[0, 1, 0], [1, 0, 1], [0, 1, 0]]
+# expect-count: 1

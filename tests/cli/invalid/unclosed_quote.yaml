@@ -5,3 +5,4 @@ name: "unclosed_quote
 uavs:
   - position: [0, 0, 10]
     target: [50, 0, 10]
+# expect-count: 1

@@ -6,3 +6,4 @@ uavs:
     target: [50, 0, 10]
 obstacles:
   - {type: spere, position: [25, 20, 10], radius: 2}
+# expect-count: 1

@@ -5,3 +5,4 @@ uavs:
     target: [50, 0, 10]
 obstacle:
   - {type: sphere, position: [25, 0, 10], radius: 2}
+# expect-count: 1

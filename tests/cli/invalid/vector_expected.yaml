@@ -11,3 +11,4 @@ uavs:
       [50, 10]
 graph:
   adjacency: [[0, 1], [1, 0]]
+# expect-count: 1

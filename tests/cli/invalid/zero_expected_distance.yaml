@@ -9,3 +9,8 @@ uavs:
     offset: [0, 0, 0]
 graph:
   adjacency: [[0, 1], [1, 0]]
+# The one undirected link 1-2 is reported once per direction (a_12 and a_21), on each UAV's
+# offset: two errors for one zero distance. Questionable (one would do); pinned as it is.
+# expect: uavs[1].offset: linked UAVs 1 and 2 need an expected distance d_uij > 0, got 0
+# expect-line: 9
+# expect-count: 2
