@@ -116,7 +116,8 @@ struct ControllerParams {
   S message_timeout = std::numeric_limits<S>::infinity();
 };
 
-/// One communication link of UAV i: a_ij > 0 and the expected distance d_uij.
+/// One communication link of UAV i: a_ij > 0 and the expected distance d_uij. (The simulator's
+/// SparseGraph stores its rows as Links too, with `neighbour` the sender's 0-based index.)
 template <class S>
 struct Link {
   int neighbour = -1;          ///< id of UAV j
@@ -330,12 +331,13 @@ class Controller {
       std::size_t hint = 0;
       for (const SensedUav<S>& s : in.sensed_uavs) {
         if (s.id == setup_.id || !(detail::finite_probe(s.position) == S(0))) continue;
-        const LinkTerms* link = find_link(s.id, hint);
+        const Link<S>* link = find_link(s.id, hint);
         const Vec3<S> xj = s.position * inv_l;
         if (link) {
           const std::size_t i = pairs.size++;
           pairs.diff[i] = xs - xj;
-          pairs.weight[i] = link->field_weight;
+          // a_ij in Eq. 22, or 1 for A3 (ref. [27] has no communication weights).
+          pairs.weight[i] = alg == Algorithm::ref27 ? S(1) : link->weight;
           pairs.expected_distance[i] = link->expected_distance;
           if (pairs.full()) {
             inter_uav_forces(pairs, inter_uav_, sc, uav);
@@ -364,7 +366,7 @@ class Controller {
     const bool use_consensus = alg == Algorithm::ref27 || alg == Algorithm::iapf_consensus;
     std::size_t hint = 0;
     for (const NeighbourMessage<S>& m : in.messages) {
-      const LinkTerms* link = find_link(m.sender, hint);
+      const Link<S>* link = find_link(m.sender, hint);
       const bool fresh = in.time - m.stamp <= params_.message_timeout;
       if (!link || !fresh || !message_finite(m)) {
         ++out.messages_ignored;
@@ -395,14 +397,6 @@ class Controller {
   }
 
  private:
-  /// One link as the step uses it: lengths already in the field's length unit.
-  struct LinkTerms {
-    int neighbour = -1;
-    S weight = S(0);             ///< a_ij (Eq. 25)
-    S field_weight = S(0);       ///< a_ij in Eq. 22, or 1 for A3 (ref. [27] has no weights)
-    S expected_distance = S(0);  ///< d_uij / length_unit
-  };
-
   void precompute() {
     // Kernel parameters in the field's length unit (FieldScales::length_unit).
     const S l = params_.scales.length_unit;
@@ -420,24 +414,17 @@ class Controller {
     classic_ = params_.classic;
     classic_.influence_distance /= l;
     unlinked_distance_ = params_.unlinked_distance * inv_length_unit_;
-    // Links sorted by neighbour id: find_link() is a hint check, then a binary search.
-    links_.clear();
-    links_.reserve(setup_.links.size());
-    for (const Link<S>& k : setup_.links) {
-      LinkTerms t;
-      t.neighbour = k.neighbour;
-      t.weight = k.weight;
-      t.field_weight = params_.algorithm == Algorithm::ref27 ? S(1) : k.weight;
-      t.expected_distance = k.expected_distance * inv_length_unit_;
-      links_.push_back(t);
-    }
+    // Links sorted by neighbour id (find_link() is a hint check, then a binary search), with
+    // d_uij in the field's length unit.
+    links_ = setup_.links;
+    for (Link<S>& k : links_) k.expected_distance *= inv_length_unit_;
     std::sort(links_.begin(), links_.end(),
-              [](const LinkTerms& a, const LinkTerms& b) { return a.neighbour < b.neighbour; });
+              [](const Link<S>& a, const Link<S>& b) { return a.neighbour < b.neighbour; });
   }
 
   /// The link to UAV `id`, or nullptr. `hint` is where the previous lookup ended: inputs in id
   /// order (the simulator's messages and sensed UAVs) hit it without searching.
-  const LinkTerms* find_link(int id, std::size_t& hint) const noexcept {
+  const Link<S>* find_link(int id, std::size_t& hint) const noexcept {
     const std::size_t n = links_.size();
     if (hint < n && links_[hint].neighbour == id) return &links_[hint++];
     std::size_t lo = 0, len = n;
@@ -495,8 +482,9 @@ class Controller {
   ClassicApfParams<S> classic_;
   S inv_length_unit_ = S(1);
   S inv_velocity_unit_ = S(1);
-  S unlinked_distance_ = S(10);   ///< unlinked_distance / length_unit
-  std::vector<LinkTerms> links_;  ///< setup_.links sorted by neighbour id
+  S unlinked_distance_ = S(10);  ///< unlinked_distance / length_unit
+  /// setup_.links sorted by neighbour id, expected_distance / length_unit
+  std::vector<Link<S>> links_;
 };
 
 }  // namespace iapf

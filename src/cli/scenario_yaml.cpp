@@ -267,6 +267,7 @@ class ScenarioConverter {
     const Map g = r_.sub(root, "graph", {"undirected", "adjacency", "edges", "expected_distance"});
     r_.boolean(g, "undirected", sc_.undirected);
     const bool dense = r_.has(g, "adjacency"), sparse = r_.has(g, "edges");
+    MatrixXd adjacency, expected;  // the dense form, converted to edges at the end
     if (dense && sparse) {
       r_.fail("graph.edges",
               "give either graph.adjacency (the n x n matrix) or graph.edges (the list of links), "
@@ -275,7 +276,7 @@ class ScenarioConverter {
     } else if (sparse) {
       if (!read_edges(r_.get(g, "edges"), n)) graph_failed_ = true;
     } else if (dense) {
-      if (!read_matrix(r_.get(g, "adjacency"), "graph.adjacency", n, sc_.adjacency))
+      if (!read_matrix(r_.get(g, "adjacency"), "graph.adjacency", n, adjacency))
         graph_failed_ = true;
     } else if (n > 1) {
       r_.fail("graph.adjacency", "required key missing (an " + std::to_string(n) + " x " +
@@ -283,9 +284,7 @@ class ScenarioConverter {
                                      " list of lists: a_ij > 0 when UAV i receives from UAV j; "
                                      "or graph.edges, a list of links [i, j, a_ij])");
       graph_failed_ = true;
-    } else {
-      sc_.adjacency = MatrixXd::Zero(std::max(n, 0L), std::max(n, 0L));
-    }
+    }  // else one UAV (or none): no links
     if (r_.has(g, "expected_distance")) {
       const YAML::Node e = r_.get(g, "expected_distance");
       if (e.IsScalar()) {
@@ -297,14 +296,14 @@ class ScenarioConverter {
             if (!edge.expected_distance) edge.expected_distance = d;
           }
         else
-          sc_.expected_distance = MatrixXd::Constant(std::max(n, 0L), std::max(n, 0L), d);
+          expected = MatrixXd::Constant(std::max(n, 0L), std::max(n, 0L), d);
       } else if (sparse) {
         r_.fail("graph.expected_distance",
                 "with graph.edges, expected distances are one number for every edge, or each "
                 "edge's own as its 4th element [i, j, a_ij, d_uij]; got " +
                     describe(e));
         expected_failed_ = true;
-      } else if (!read_matrix(e, "graph.expected_distance", n, sc_.expected_distance)) {
+      } else if (!read_matrix(e, "graph.expected_distance", n, expected)) {
         expected_failed_ = true;
       }
     }
@@ -312,8 +311,6 @@ class ScenarioConverter {
     // and unit distances, as edges: O(n) whatever n) so that iapf::validate still checks
     // everything else.
     if (n > 0 && graph_failed_) {
-      sc_.adjacency.resize(0, 0);
-      sc_.expected_distance.resize(0, 0);
       sc_.edges.clear();
       for (long i = 0; i + 1 < n; ++i) {
         GraphEdge<double> edge;
@@ -322,14 +319,32 @@ class ScenarioConverter {
         edge.expected_distance = 1.0;
         sc_.edges.push_back(edge);
       }
-      if (n == 1) sc_.adjacency = MatrixXd::Zero(1, 1);
       sc_.undirected = true;
     } else if (n > 0 && expected_failed_) {
       if (sparse)
         for (GraphEdge<double>& edge : sc_.edges) edge.expected_distance = 1.0;
       else
-        sc_.expected_distance = MatrixXd::Ones(n, n);
+        expected = MatrixXd::Ones(n, n);
     }
+    if (n > 0 && dense && !graph_failed_) convert_adjacency(adjacency, expected);
+  }
+
+  /// graph.adjacency (and a graph.expected_distance matrix, if given) -> Scenario::edges. The
+  /// matrix is checked here (validate_adjacency); iapf::validate reports those problems where it
+  /// reports any graph problem (see from_adjacency()). A valid matrix gives every a_ij > 0 as a
+  /// directed edge (undirected = false once the symmetry is checked): the same link lists as the
+  /// matrix's rows. An invalid one gives a self loop, so that iapf::validate stops checking
+  /// where it stops for any invalid graph; from_adjacency() puts the matrix's problems in its
+  /// place.
+  void convert_adjacency(const MatrixXd& adjacency, const MatrixXd& expected) {
+    dense_graph_ = true;
+    adjacency_issues_ = validate_adjacency(adjacency, sc_.undirected);
+    if (!adjacency_issues_.empty()) {
+      sc_.edges.assign(1, GraphEdge<double>{});  // 0 -> 0
+      return;
+    }
+    sc_.edges = edges_from_adjacency(adjacency, expected.size() > 0 ? &expected : nullptr);
+    sc_.undirected = false;
   }
 
   /// graph.edges: a list of links [i, j], [i, j, a_ij] or [i, j, a_ij, d_uij] with 1-based UAV
@@ -349,8 +364,7 @@ class ScenarioConverter {
         r_.fail(path, "the graph has no spanning tree (assumption 3): the list of links is empty");
         return false;
       }
-      sc_.adjacency = MatrixXd::Zero(std::max(n, 0L), std::max(n, 0L));  // one UAV: no links
-      return true;
+      return true;  // one UAV: no links
     }
     std::vector<GraphEdge<double>> edges;
     edges.reserve(node.size());
@@ -408,7 +422,6 @@ class ScenarioConverter {
     }
     if (!ok) return false;
     sc_.edges = std::move(edges);
-    sc_.adjacency.resize(0, 0);
     return true;
   }
 
@@ -510,8 +523,40 @@ class ScenarioConverter {
     return false;
   }
 
+  /// iapf::validate's issues for a graph given as graph.adjacency, in the file's terms: the
+  /// matrix's own problems (adjacency_issues_) in place of the stand-in's self loop, and an
+  /// expected distance of edge e at the matrix entry it came from.
+  ConfigIssues from_adjacency(ConfigIssues issues) const {
+    ConfigIssues out;
+    bool replaced = false;
+    const std::string edges = "graph.edges";
+    for (ConfigIssue& i : issues) {
+      if (!at_or_under(i.path, edges)) {
+        out.push_back(std::move(i));
+      } else if (!adjacency_issues_.empty()) {
+        if (!replaced)
+          for (const ConfigIssue& a : adjacency_issues_)
+            out.push_back({"graph.adjacency" + a.path, a.message});
+        replaced = true;
+      } else if (i.path == edges) {  // no spanning tree (validate_adjacency() reports it first)
+        i.path = "graph.adjacency";
+        out.push_back(std::move(i));
+      } else {  // "graph.edges[e]...": only [e][3], d_uij, can remain after validate_adjacency()
+        std::size_t e = 0;
+        const char* end = i.path.data() + i.path.size();
+        const auto r = std::from_chars(i.path.data() + edges.size() + 1, end, e);
+        if (r.ec == std::errc() && e < sc_.edges.size() && std::string(r.ptr, end) == "][3]")
+          i.path = "graph.expected_distance[" + std::to_string(sc_.edges[e].i) + "][" +
+                   std::to_string(sc_.edges[e].j) + "]";
+        out.push_back(std::move(i));
+      }
+    }
+    return out;
+  }
+
   void validate_with_library() {
-    const ConfigIssues issues = iapf::validate(sc_);
+    ConfigIssues issues = iapf::validate(sc_);
+    if (dense_graph_) issues = from_adjacency(std::move(issues));
     for (const ConfigIssue& i : issues) {
       std::string path = yaml_path(i.path);
       std::string message = i.message;
@@ -534,6 +579,8 @@ class ScenarioConverter {
   Vec3<double> formation_centre_ = Vec3<double>::Zero();
   bool graph_failed_ = false;
   bool expected_failed_ = false;
+  bool dense_graph_ = false;       ///< the graph came from graph.adjacency (convert_adjacency())
+  ConfigIssues adjacency_issues_;  ///< validate_adjacency()'s, paths relative to graph.adjacency
 };
 
 }  // namespace

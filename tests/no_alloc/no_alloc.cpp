@@ -35,8 +35,10 @@ iapf::Scenario<S> diamond() {
     u.formation_offset = offset[k];
     sc.uavs.push_back(u);
   }
-  sc.adjacency.resize(4, 4);
-  sc.adjacency << 0, 2, 2, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 2, 2, 0;
+  iapf::MatrixX<S> a(4, 4);
+  a << 0, 2, 2, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 2, 2, 0;
+  sc.edges = iapf::edges_from_adjacency(a);  // every a_ij > 0, as graph.adjacency is loaded
+  sc.undirected = false;
   const auto add = [&](iapf::ObstacleShape shape, Vec3<S> p, S r, S h) {
     iapf::ObstacleTrack<S> t;
     t.body.shape = shape;
@@ -79,8 +81,10 @@ iapf::Scenario<S> swarm() {
     u.formation_offset = u.start.position;
     sc.uavs.push_back(u);
   }
-  sc.adjacency = iapf::MatrixX<S>::Zero(n, n);
-  for (int k = 0; k < n; ++k) sc.adjacency(k, (k + 1) % n) = sc.adjacency((k + 1) % n, k) = 1;
+  sc.edges.clear();
+  sc.undirected = true;
+  for (int k = 0; k < n; ++k)
+    sc.edges.push_back({std::size_t(k), std::size_t((k + 1) % n), S(1), std::nullopt});
   for (int o = 0; o < 150; ++o) {
     iapf::ObstacleTrack<S> t;
     t.body.shape = static_cast<iapf::ObstacleShape>(o % 3);

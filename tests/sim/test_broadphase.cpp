@@ -106,10 +106,7 @@ TEST_CASE("with the metrics off, the per-UAV clearance search equals the all-pai
     if (ok) sc.uavs.push_back(s);
   }
   const std::size_t n = sc.uavs.size();
-  sc.adjacency = MatrixX<double>::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i + 1 < n; ++i)
-    sc.adjacency(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i + 1)) =
-        sc.adjacency(static_cast<Eigen::Index>(i + 1), static_cast<Eigen::Index>(i)) = 1;
+  for (std::size_t i = 0; i + 1 < n; ++i) sc.edges.push_back({i, i + 1, 1.0, std::nullopt});
   Simulator<double> reference(sc, {1, false});
   Simulator<double> culled(sc, {2, true});
   double closest = std::numeric_limits<double>::infinity();

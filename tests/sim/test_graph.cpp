@@ -14,10 +14,20 @@ MatrixX<double> diamond_adjacency() {  // Eq. 42
   a << 0, 2, 2, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 2, 2, 0;
   return a;
 }
+/// The graph of a dense matrix: its entries a_ij > 0, i != j.
+SparseGraph<double> graph_of(const MatrixX<double>& a) {
+  return SparseGraph<double>(static_cast<std::size_t>(a.rows()), edges_from_adjacency(a));
+}
+/// N_i: the UAVs j with a_ij > 0, i.e. those UAV i receives information from.
+std::vector<std::size_t> neighbours(const SparseGraph<double>& g, std::size_t i) {
+  std::vector<std::size_t> out;
+  for (const Link<double>& l : g.links(i)) out.push_back(SparseGraph<double>::sender(l));
+  return out;
+}
 }  // namespace
 
 TEST_CASE("the diamond's Laplacian is L = D - A (Eq. 34) with in-degrees 4", "[graph]") {
-  const CommunicationGraph<double> g(diamond_adjacency());
+  const SparseGraph<double> g = graph_of(diamond_adjacency());
   const MatrixX<double> L = g.laplacian();
   for (int i = 0; i < 4; ++i) {
     CHECK(L(i, i) == 4.0);
@@ -25,20 +35,19 @@ TEST_CASE("the diamond's Laplacian is L = D - A (Eq. 34) with in-degrees 4", "[g
     for (int j = 0; j < 4; ++j)
       if (i != j) CHECK(L(i, j) == -diamond_adjacency()(i, j));
   }
-  CHECK(g.neighbours(0) == std::vector<std::size_t>{1, 2});
-  CHECK(g.neighbours(1) == std::vector<std::size_t>{0, 3});
+  CHECK(neighbours(g, 0) == std::vector<std::size_t>{1, 2});
+  CHECK(neighbours(g, 1) == std::vector<std::size_t>{0, 3});
   CHECK(g.is_symmetric());
   CHECK(g.has_spanning_tree());
-  CHECK(g.validate(true).empty());
+  CHECK(validate_adjacency(diamond_adjacency(), true).empty());
 }
 
 TEST_CASE("assumption 3: a graph with a cut-off UAV has no spanning tree", "[graph]") {
   MatrixX<double> a = diamond_adjacency();
   a.row(3).setZero();
   a.col(3).setZero();
-  const CommunicationGraph<double> g(a);
-  CHECK_FALSE(g.has_spanning_tree());
-  const ConfigIssues issues = g.validate(true);
+  CHECK_FALSE(graph_of(a).has_spanning_tree());
+  const ConfigIssues issues = validate_adjacency(a, true);
   REQUIRE(issues.size() == 1);
   CHECK_THAT(issues[0].message, Catch::Contains("spanning tree"));
 }
@@ -47,10 +56,9 @@ TEST_CASE("a directed chain 1 -> 2 -> 3 has a spanning tree rooted at UAV 1", "[
   MatrixX<double> a = MatrixX<double>::Zero(3, 3);
   a(1, 0) = 1;  // UAV 2 receives from UAV 1
   a(2, 1) = 1;  // UAV 3 receives from UAV 2
-  const CommunicationGraph<double> g(a);
-  CHECK(g.spanning_tree_root() == 0);
-  CHECK(g.validate(false).empty());
-  CHECK_FALSE(g.validate(true).empty());  // not symmetric
+  CHECK(graph_of(a).spanning_tree_root() == 0);
+  CHECK(validate_adjacency(a, false).empty());
+  CHECK_FALSE(validate_adjacency(a, true).empty());  // not symmetric
 }
 
 TEST_CASE("graph validation names each bad entry", "[graph]") {
@@ -58,7 +66,7 @@ TEST_CASE("graph validation names each bad entry", "[graph]") {
   a(0, 0) = 1;
   a(1, 3) = -2;
   a(2, 3) = 5;
-  const ConfigIssues issues = CommunicationGraph<double>(a).validate(true);
+  const ConfigIssues issues = validate_adjacency(a, true);
   std::vector<std::string> paths;
   for (const auto& i : issues) paths.push_back(i.path);
   CHECK(std::find(paths.begin(), paths.end(), "[0][0]") != paths.end());
@@ -71,7 +79,7 @@ TEST_CASE("summing Eq. 25 over neighbours equals the matrix form -g1 L x_hat - g
   std::mt19937 rng(1);
   std::normal_distribution<double> n(0, 10);
   const MatrixX<double> A = diamond_adjacency();
-  const MatrixX<double> L = CommunicationGraph<double>(A).laplacian();
+  const MatrixX<double> L = graph_of(A).laplacian();
   ConsensusGains<double> g;
   std::vector<FormationError<double>> e(4);
   MatrixX<double> X(4, 3), Vv(4, 3);
@@ -96,7 +104,7 @@ TEST_CASE(
   std::mt19937 rng(2);
   std::normal_distribution<double> n(0, 5);
   const MatrixX<double> A = diamond_adjacency();
-  const MatrixX<double> L = CommunicationGraph<double>(A).laplacian();
+  const MatrixX<double> L = graph_of(A).laplacian();
   ConsensusGains<double> g;
   g.gamma1 = 0.05;  // faster than §5.1's 0.001 so that the test converges in a short horizon
   std::vector<FormationError<double>> e(4);
@@ -188,15 +196,16 @@ TEST_CASE("SparseGraph holds the rows of A in ascending j and finds the same spa
           if (undirected) a(j, i) = a(i, j);
         }
     if (trial % 7 == 3 && n > 2) a(1, 1) = 3;  // the diagonal is no link
-    const SparseGraph<double> g = SparseGraph<double>::from_dense(a);
+    const SparseGraph<double> g = graph_of(a);
     REQUIRE(g.size() == std::size_t(n));
     std::size_t entries = 0;
     for (std::size_t i = 0; i < g.size(); ++i) {
       const auto row = g.links(i);
       for (std::size_t k = 0; k < row.size(); ++k) {
-        REQUIRE(row[k].j != i);
-        REQUIRE(a(Eigen::Index(i), Eigen::Index(row[k].j)) == row[k].weight);
-        if (k > 0) REQUIRE(row[k].j > row[k - 1].j);
+        const std::size_t j = SparseGraph<double>::sender(row[k]);
+        REQUIRE(j != i);
+        REQUIRE(a(Eigen::Index(i), Eigen::Index(j)) == row[k].weight);
+        if (k > 0) REQUIRE(row[k].neighbour > row[k - 1].neighbour);
         ++entries;
       }
       for (std::size_t j = 0; j < g.size(); ++j) {
@@ -209,7 +218,12 @@ TEST_CASE("SparseGraph holds the rows of A in ascending j and finds the same spa
     const long want = brute_force_root(a);
     INFO("trial " << trial << ", n " << n);
     CHECK(g.spanning_tree_root() == want);
-    CHECK(CommunicationGraph<double>(a).spanning_tree_root() == want);
+    // The same entries given as (receiver, Link) pairs, diagonal included (left out).
+    std::vector<SparseGraph<double>::Entry> pairs;
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (a(i, j) > 0) pairs.push_back({std::size_t(i), {int(j), a(i, j), 1.0}});
+    CHECK(SparseGraph<double>(std::size_t(n), pairs).spanning_tree_root() == want);
     if (undirected) CHECK(g.has_spanning_tree(true) == (want >= 0));
     bool symmetric = true;
     for (Eigen::Index i = 0; i < n; ++i)
@@ -226,7 +240,7 @@ TEST_CASE("SparseGraph holds the rows of A in ascending j and finds the same spa
 TEST_CASE("SparseGraph finds a spanning tree of a 100 000-UAV directed ring in linear time",
           "[graph]") {
   const std::size_t n = 100000;
-  std::vector<SparseEntry<double>> e;
+  std::vector<GraphEdge<double>> e;
   for (std::size_t i = 0; i + 1 < n; ++i) e.push_back({i + 1, i, 1.0, 1.0});  // i -> i + 1
   SparseGraph<double> chain(n, e);
   CHECK(chain.spanning_tree_root() == 0);  // quadratic root search would take minutes

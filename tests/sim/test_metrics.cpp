@@ -22,16 +22,24 @@ Scenario<S> bare(std::size_t n) {
   Scenario<S> sc;
   sc.uavs.resize(n);
   for (std::size_t k = 0; k < n; ++k) sc.uavs[k].target = Vec3<S>(S(1000), S(0), S(0));
-  sc.adjacency = MatrixX<S>::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   sc.dt = kDt<S>;
   sc.safety_distance = S(2);
   sc.stop.arrival_tolerance = S(2);
   return sc;
 }
 
+/// a_ij = a_ji = 1 (the scenario's graph is undirected).
 template <class S>
 void link(Scenario<S>& sc, Eigen::Index i, Eigen::Index j) {
-  sc.adjacency(i, j) = sc.adjacency(j, i) = S(1);
+  sc.edges.push_back({std::size_t(i), std::size_t(j), S(1), std::nullopt});
+}
+
+/// a_ij of the scenario's (undirected) graph.
+template <class S>
+S weight(const Scenario<S>& sc, std::size_t i, std::size_t j) {
+  for (const GraphEdge<S>& e : sc.edges)
+    if ((e.i == i && e.j == j) || (e.i == j && e.j == i)) return e.weight;
+  return S(0);
 }
 
 template <class S>
@@ -392,7 +400,7 @@ TEST_CASE(
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = a + 1; b < n; ++b) {
         const PairMetrics<double> p = fm.pair(a, b, xs);
-        CHECK(p.linked == (sc.adjacency(Eigen::Index(a), Eigen::Index(b)) > 0));
+        CHECK(p.linked == (weight(sc, a, b) > 0));
         if (!p.linked) continue;
         fe = std::max(fe, p.formation_error);
         ve = std::max(ve, p.velocity_error);
@@ -406,19 +414,22 @@ TEST_CASE(
     CHECK(im.clearance.distance == cl.distance);
     CHECK(im.clearance.obstacle == cl.obstacle);
     std::vector<Vec3<double>> targets, offsets, ev;
+    MatrixX<double> aij = MatrixX<double>::Zero(Eigen::Index(n), Eigen::Index(n));
     MatrixX<double> dij = MatrixX<double>::Zero(Eigen::Index(n), Eigen::Index(n));
     for (std::size_t i = 0; i < n; ++i) {
       targets.push_back(sc.uavs[i].target);
       offsets.push_back(sc.uavs[i].formation_offset);
       ev.push_back(sc.uavs[i].expected_velocity);
-      for (std::size_t j = 0; j < n; ++j)
-        if (sc.adjacency(Eigen::Index(i), Eigen::Index(j)) > 0)
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j != i) aij(Eigen::Index(i), Eigen::Index(j)) = weight(sc, i, j);
+        if (aij(Eigen::Index(i), Eigen::Index(j)) > 0)
           dij(Eigen::Index(i), Eigen::Index(j)) = sc.expected_distance_between(i, j);
+      }
     }
     const LyapunovTerms<double> v1 = fm.lyapunov(xs, os);
     const LyapunovTerms<double> v2 =
         lyapunov_terms(xs, Span<const Vec3<double>>(targets), Span<const Vec3<double>>(offsets),
-                       Span<const Vec3<double>>(ev), sc.adjacency, dij, os, sc.controller);
+                       Span<const Vec3<double>>(ev), aij, dij, os, sc.controller);
     CHECK(v1.total() == v2.total());
     CHECK(v1.kinetic == Approx(v2.kinetic));
     // The link-list form of lyapunov_terms gives the same bits as the dense one.
@@ -457,8 +468,7 @@ TEST_CASE("the simulator observes every step, and metrics.enabled = false turns 
   sc.uavs[1].formation_offset = {0, 10, 0};
   sc.uavs[0].target = {100, -10, 20};
   sc.uavs[1].target = {100, 10, 20};
-  sc.adjacency = MatrixX<double>::Zero(2, 2);
-  sc.adjacency(0, 1) = sc.adjacency(1, 0) = 1;
+  sc.edges = {{0, 1, 1.0, std::nullopt}};
   sc.obstacles.push_back(sphere<double>({50, 0, 20}, 4));
   sc.controller.attractive.switch_distance = 20;
   sc.controller.repulsive.d_min = 1;

@@ -23,9 +23,30 @@ bool same_bits(const Vec3<double>& a, const Vec3<double>& b) {
   return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
 }
 
+/// The ring graph i +- 1, i +- 2 of n UAVs as a dense adjacency matrix (unit weights).
+MatrixX<double> ring_adjacency(std::size_t n) {
+  const auto ni = static_cast<Eigen::Index>(n);
+  MatrixX<double> a = MatrixX<double>::Zero(ni, ni);
+  for (Eigen::Index i = 0; i < ni; ++i)
+    for (Eigen::Index s : {1, 2}) {
+      const Eigen::Index j = (i + s) % ni;
+      if (j != i) a(i, j) = a(j, i) = 1;
+    }
+  return a;
+}
+
+/// Gives the scenario a graph as the YAML loader converts graph.adjacency (and a matrix
+/// graph.expected_distance): the matrix checked, then every a_ij > 0 as a directed edge.
+void set_adjacency(Scenario<double>& sc, const MatrixX<double>& a, bool undirected,
+                   const MatrixX<double>* d = nullptr) {
+  REQUIRE(validate_adjacency(a, undirected).empty());
+  sc.edges = edges_from_adjacency(a, d);
+  sc.undirected = false;
+}
+
 /// A crowded world: n UAVs and m obstacles in a cube of side `side`, so that most UAVs sense
-/// others and many fly through obstacle fields; a ring graph i +- 1, i +- 2; one obstacle in four
-/// moving. Seeded: the same scenario on every run.
+/// others and many fly through obstacle fields; a ring graph i +- 1, i +- 2 (ring_adjacency(),
+/// undirected); one obstacle in four moving. Seeded: the same scenario on every run.
 Scenario<double> crowded(std::size_t n, std::size_t m, double side, Algorithm algorithm,
                          unsigned seed) {
   std::mt19937_64 g(seed);
@@ -75,13 +96,7 @@ Scenario<double> crowded(std::size_t n, std::size_t m, double side, Algorithm al
     s.formation_offset = s.start.position;
     sc.uavs.push_back(s);
   }
-  const auto ni = static_cast<Eigen::Index>(n);
-  sc.adjacency = MatrixX<double>::Zero(ni, ni);
-  for (Eigen::Index i = 0; i < ni; ++i)
-    for (Eigen::Index s : {1, 2}) {
-      const Eigen::Index j = (i + s) % ni;
-      if (j != i) sc.adjacency(i, j) = sc.adjacency(j, i) = 1;
-    }
+  set_adjacency(sc, ring_adjacency(n), true);
   return sc;
 }
 
@@ -351,10 +366,11 @@ TEST_CASE("Simulator::lyapunov and instant(proximity) equal the all-pairs metric
   }
   SECTION("a directed graph with unequal weights") {
     Scenario<double> sc = crowded(50, 30, 200, Algorithm::iapf_consensus, 23);
-    sc.undirected = false;
-    for (Eigen::Index i = 0; i < sc.adjacency.rows(); ++i)
-      for (Eigen::Index j = 0; j < sc.adjacency.cols(); ++j)
-        if (sc.adjacency(i, j) > 0 && i < j) sc.adjacency(i, j) = 0.5 + 0.01 * double(i);
+    MatrixX<double> a = ring_adjacency(sc.size());
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      for (Eigen::Index j = 0; j < a.cols(); ++j)
+        if (a(i, j) > 0 && i < j) a(i, j) = 0.5 + 0.01 * double(i);
+    set_adjacency(sc, a, false);
     Simulator<double> sim(std::move(sc));
     require_sparse_metrics_equal(sim, 60);
   }
@@ -380,35 +396,42 @@ TEST_CASE("FormationMetrics::edges lists the graph edges a < b in order", "[metr
 
 namespace {
 
-/// The same graph as `edges`: each undirected link once, in shuffled order and orientation, or
-/// every entry a_ij > 0 when directed; per-edge expected distances when the dense form has a
-/// matrix. The dense matrices are cleared.
-Scenario<double> with_edges(Scenario<double> sc, unsigned seed) {
-  const bool matrix = sc.expected_distance.size() > 0;
+/// The graph of matrix `a` (expected distances `d`, or none) written as edges by hand: each
+/// undirected link once, in shuffled order and orientation, or every entry a_ij > 0 when
+/// directed; per-edge expected distances when there is a matrix.
+Scenario<double> with_edges(Scenario<double> sc, const MatrixX<double>& a, bool undirected,
+                            unsigned seed, const MatrixX<double>* d = nullptr) {
   std::mt19937 g(seed);
-  for (Eigen::Index i = 0; i < sc.adjacency.rows(); ++i)
-    for (Eigen::Index j = 0; j < sc.adjacency.cols(); ++j) {
-      if (i == j || !(sc.adjacency(i, j) > 0) || (sc.undirected && j < i)) continue;
+  sc.edges.clear();
+  sc.undirected = undirected;
+  for (Eigen::Index i = 0; i < a.rows(); ++i)
+    for (Eigen::Index j = 0; j < a.cols(); ++j) {
+      if (i == j || !(a(i, j) > 0) || (undirected && j < i)) continue;
       GraphEdge<double> e;
       e.i = std::size_t(i);
       e.j = std::size_t(j);
-      e.weight = sc.adjacency(i, j);
-      if (matrix) e.expected_distance = sc.expected_distance(i, j);
-      if (sc.undirected && g() % 2) std::swap(e.i, e.j);
+      e.weight = a(i, j);
+      if (d) e.expected_distance = (*d)(i, j);
+      if (undirected && g() % 2) std::swap(e.i, e.j);
       sc.edges.push_back(e);
     }
   std::shuffle(sc.edges.begin(), sc.edges.end(), g);
-  sc.adjacency.resize(0, 0);
-  sc.expected_distance.resize(0, 0);
   return sc;
 }
 
-/// Runs a scenario given densely and as edges: the same set-up (every controller's links, bit
-/// for bit), the same graph in the metrics, then bit-identical runs, metrics and V(t).
-void require_same_as_dense(const Scenario<double>& dense, unsigned seed, int steps) {
-  const Scenario<double> sparse = with_edges(dense, seed);
-  REQUIRE(sparse.uses_edges());
-  REQUIRE_FALSE(dense.uses_edges());
+/// Runs a scenario with its graph given as a dense matrix (converted as the loader does)
+/// and as edges: the same set-up (every controller's links, bit for bit), the same graph in the
+/// metrics, then bit-identical runs, metrics and V(t).
+void require_same_as_dense(const Scenario<double>& base, const MatrixX<double>& adjacency,
+                           bool undirected, unsigned seed, int steps,
+                           const MatrixX<double>* d = nullptr) {
+  Scenario<double> dense = base;
+  set_adjacency(dense, adjacency, undirected, d);
+  const Scenario<double> sparse = with_edges(base, adjacency, undirected, seed, d);
+  REQUIRE_FALSE(sparse.edges.empty());
+  // The matrix gives every entry a_ij > 0: an undirected link twice, once per direction.
+  REQUIRE(dense.edges.size() == (undirected ? 2 : 1) * sparse.edges.size());
+  REQUIRE(validate(dense).empty());
   REQUIRE(validate(sparse).empty());
   Simulator<double> a(dense), b(sparse);
   for (std::size_t k = 0; k < dense.size(); ++k) {
@@ -435,8 +458,8 @@ void require_same_as_dense(const Scenario<double>& dense, unsigned seed, int ste
   REQUIRE_FALSE(ma.edges().empty());
   for (std::size_t i = 0; i < dense.size(); ++i)
     for (std::size_t j = 0; j < dense.size(); ++j) {
-      const bool want = i != j && (dense.adjacency(Eigen::Index(i), Eigen::Index(j)) > 0 ||
-                                   dense.adjacency(Eigen::Index(j), Eigen::Index(i)) > 0);
+      const bool want = i != j && (adjacency(Eigen::Index(i), Eigen::Index(j)) > 0 ||
+                                   adjacency(Eigen::Index(j), Eigen::Index(i)) > 0);
       REQUIRE(ma.linked(i, j) == want);
       REQUIRE(mb.linked(i, j) == want);
     }
@@ -480,32 +503,33 @@ std::vector<std::string> issue_lines(const ConfigIssues& issues) {
 TEST_CASE("a graph given as edges sets up and simulates bit-identically to the dense matrix",
           "[simulator][graph]") {
   SECTION("undirected ring, expected distances from the offsets") {
-    require_same_as_dense(crowded(90, 60, 260, Algorithm::iapf_consensus, 11), 1, 60);
+    require_same_as_dense(crowded(90, 60, 260, Algorithm::iapf_consensus, 11), ring_adjacency(90),
+                          true, 1, 60);
   }
   SECTION("directed, unequal weights, an expected-distance matrix") {
     Scenario<double> sc = crowded(60, 40, 220, Algorithm::iapf_consensus, 26);
-    sc.undirected = false;
-    const Eigen::Index n = sc.adjacency.rows();
-    sc.expected_distance = MatrixX<double>::Constant(n, n, 7.0);
+    MatrixX<double> a = ring_adjacency(sc.size());
+    const Eigen::Index n = a.rows();
+    MatrixX<double> d = MatrixX<double>::Constant(n, n, 7.0);
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j) {
         // Links i +- 2 one way only now and then (i +- 1 keep both: a spanning tree remains).
         const bool two = (j - i + n) % n == 2 || (i - j + n) % n == 2;
-        if (two && (i + 2 * j) % 5 == 0) sc.adjacency(i, j) = 0;
-        if (sc.adjacency(i, j) > 0) sc.adjacency(i, j) = 0.5 + 0.01 * double(i + 2 * j);
-        sc.expected_distance(i, j) = 1.1 * (sc.uavs[std::size_t(i)].formation_offset -
-                                            sc.uavs[std::size_t(j)].formation_offset)
-                                               .norm() +
-                                     0.25;
+        if (two && (i + 2 * j) % 5 == 0) a(i, j) = 0;
+        if (a(i, j) > 0) a(i, j) = 0.5 + 0.01 * double(i + 2 * j);
+        d(i, j) = 1.1 * (sc.uavs[std::size_t(i)].formation_offset -
+                         sc.uavs[std::size_t(j)].formation_offset)
+                            .norm() +
+                  0.25;
       }
-    REQUIRE_FALSE(CommunicationGraph<double>(sc.adjacency).is_symmetric());
-    require_same_as_dense(sc, 2, 50);
+    REQUIRE_FALSE(a == a.transpose());  // not symmetric
+    require_same_as_dense(sc, a, false, 2, 50, &d);
   }
 }
 
 TEST_CASE("validate names each problem of graph.edges", "[simulator][graph][validation]") {
   Scenario<double> sc = crowded(5, 0, 200, Algorithm::iapf_consensus, 27);
-  const Scenario<double> ok = with_edges(sc, 3);
+  const Scenario<double> ok = with_edges(sc, ring_adjacency(5), true, 3);
   REQUIRE(validate(ok).empty());
   const auto edge = [](std::size_t i, std::size_t j, double w) {
     GraphEdge<double> e;
@@ -541,16 +565,7 @@ TEST_CASE("validate names each problem of graph.edges", "[simulator][graph][vali
             return l.find("duplicate") != std::string::npos;
           }) == 1);
   }
-  SECTION("both forms, or the sparse form with an expected-distance matrix") {
-    Scenario<double> both = ok;
-    both.adjacency = sc.adjacency;
-    CHECK(issue_lines(validate(both)) ==
-          std::vector<std::string>{
-              "graph.edges: give either graph.adjacency or graph.edges, not both"});
-    Scenario<double> matrix = ok;
-    matrix.expected_distance = MatrixX<double>::Ones(5, 5);
-    REQUIRE(validate(matrix).size() == 1);
-    CHECK(validate(matrix)[0].path == "graph.expected_distance");
+  SECTION("no links between several UAVs") {
     Scenario<double> neither = ok;
     neither.edges.clear();
     CHECK(issue_lines(validate(neither)) ==

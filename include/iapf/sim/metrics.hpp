@@ -225,7 +225,7 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
 
 }  // namespace detail
 
-/// With the dense graph: adjacency a_ij and expected_distance d_uij, n x n.
+/// V(t) with the graph as dense n x n matrices, a_ij and d_uij (analysis only: O(n m + n^2)).
 template <class S>
 LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
                                 Span<const Vec3<S>> offsets, Span<const Vec3<S>> expected_velocity,
@@ -245,7 +245,7 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
       detail::every_obstacle(obstacles), p);
 }
 
-/// With the graph as link lists (graph_links()): O(n m + e) instead of O(n m + n^2).
+/// V(t) with the graph as link lists (graph_links()): O(n m + e) instead of O(n m + n^2).
 template <class S>
 LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
                                 Span<const Vec3<S>> offsets, Span<const Vec3<S>> expected_velocity,
@@ -256,8 +256,10 @@ LyapunovTerms<S> lyapunov_terms(Span<const AgentState<S>> states, Span<const Vec
       states, targets, offsets, expected_velocity,
       [&](std::size_t i, const auto& f) {
         if (i >= graph.size()) return;
-        for (const auto& l : graph.links(i))
-          if (l.j < n) f(l.j, l.weight, l.expected_distance);
+        for (const Link<S>& l : graph.links(i)) {
+          const std::size_t j = SparseGraph<S>::sender(l);
+          if (j < n) f(j, l.weight, l.expected_distance);
+        }
       },
       detail::every_obstacle(obstacles), p);
 }

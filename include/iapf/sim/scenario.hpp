@@ -56,34 +56,19 @@ struct MetricParams {
   std::optional<S> encounter_distance;
 };
 
-/// One link of the sparse graph form (Scenario::edges): a_ij = weight, i.e. UAV i receives from
-/// UAV j (the entry adjacency(i, j) of the dense form). Indices are 0-based (UAV k has id k + 1;
-/// the YAML form graph.edges uses the 1-based ids). With Scenario::undirected the edge also sets
-/// a_ji = weight, and each undirected link is listed once (j-i after i-j is a duplicate).
-template <class S>
-struct GraphEdge {
-  std::size_t i = 0;  ///< receiver (0-based)
-  std::size_t j = 0;  ///< sender (0-based)
-  S weight = S(1);    ///< a_ij > 0 (finite)
-  /// d_uij [m] (and d_uji when undirected). Empty: ||x'_i - x'_j|| from the formation offsets.
-  std::optional<S> expected_distance;
-};
-
 template <class S>
 struct Scenario {
   std::string name = "scenario";
   std::vector<UavSpec<S>> uavs;  ///< UAV k has id k + 1, as in the paper
-  /// The graph, in one of two forms: `adjacency`, the dense A = [a_ij] (Eq. 42), n x n; or
-  /// `edges`, only the links a_ij > 0 (O(n + e) memory, for large swarms), with `adjacency` left
-  /// empty (0 x 0). Giving both is an error. Everything downstream works from graph_links(),
-  /// which gives the same per-UAV link lists for the same graph in either form.
-  MatrixX<S> adjacency;
-  std::vector<GraphEdge<S>> edges;  ///< the sparse form (see GraphEdge)
-  bool undirected = true;           ///< §2.3: a weighted undirected graph; checked when true
-  /// d_uij for each linked pair [m], n x n, with the dense form only. Empty: ||x'_i - x'_j|| from
-  /// the formation offsets, which gives §5.1's 40 m and 40 sqrt(3) m for the diamond. (The sparse
-  /// form gives d_uij per edge: GraphEdge::expected_distance.)
-  MatrixX<S> expected_distance;
+  /// The graph A = [a_ij] (Eq. 42) as its links a_ij > 0 (O(n + e) memory; see GraphEdge):
+  /// with `undirected`, each edge sets a_ij = a_ji and each link is listed once; otherwise each
+  /// edge is one entry a_ij. An edge without an expected distance takes ||x'_i - x'_j|| from the
+  /// formation offsets, which gives §5.1's 40 m and 40 sqrt(3) m for the diamond. A dense matrix
+  /// (YAML graph.adjacency) is converted by its loader: validate_adjacency(), then
+  /// edges_from_adjacency() with undirected = false. Everything downstream works from
+  /// graph_links(). One UAV needs no edges.
+  std::vector<GraphEdge<S>> edges;
+  bool undirected = true;  ///< §2.3: a weighted undirected graph
   std::vector<ObstacleTrack<S>> obstacles;
   ControllerParams<S> controller;
   /// How each controller computes x_op (YAML `controller.distance_backend`): both are exact.
@@ -101,63 +86,36 @@ struct Scenario {
   MetricParams<S> metrics;
 
   std::size_t size() const noexcept { return uavs.size(); }
-  /// True when the graph is given as `edges` (and `adjacency` is empty).
-  bool uses_edges() const noexcept { return adjacency.size() == 0 && !edges.empty(); }
   S effective_sensing_range() const noexcept {
     return sensing_range > S(0) ? sensing_range : controller.inter_uav.d_max;
   }
   S effective_encounter_distance() const noexcept {
     return metrics.encounter_distance ? *metrics.encounter_distance : controller.repulsive.d_max;
   }
-  /// d_uij of the linked pair (i, j) (0-based). With `edges`, this scans them (O(e)): for every
-  /// UAV use graph_links().
+  /// d_uij of the linked pair (i, j) (0-based). This scans the edges (O(e)): for every UAV use
+  /// graph_links().
   S expected_distance_between(std::size_t i, std::size_t j) const {
-    if (uses_edges()) {
-      for (const GraphEdge<S>& e : edges)
-        if (e.expected_distance && ((e.i == i && e.j == j) || (undirected && e.i == j && e.j == i)))
-          return *e.expected_distance;
-    } else if (expected_distance.size() > 0) {
-      return expected_distance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-    }
+    for (const GraphEdge<S>& e : edges)
+      if (e.expected_distance && ((e.i == i && e.j == j) || (undirected && e.i == j && e.j == i)))
+        return *e.expected_distance;
     return (uavs[i].formation_offset - uavs[j].formation_offset).norm();
   }
 };
 
-/// The scenario's graph as per-UAV link lists (row i: the j with a_ij > 0, ascending, with a_ij and
-/// d_uij), from either form: O(n + e log e) from `edges`, O(n^2) from `adjacency`. Entries a
-/// valid scenario cannot have (out of range, self loops, weights not > 0, repeats: validate()
-/// reports them) are left out, and a dense matrix that is not n x n gives no links, so that this
-/// never fails. Size n.
+/// The scenario's graph as per-UAV link lists (row i: the senders j with a_ij > 0, ascending,
+/// with a_ij and d_uij), O(n + e log e). Entries a valid scenario cannot have (out of range, self
+/// loops, weights not > 0, repeats: validate() reports them) are left out, so that this never
+/// fails. Size n.
 template <class S>
 SparseGraph<S> graph_links(const Scenario<S>& sc) {
-  const std::size_t n = sc.size();
-  const auto offsets_distance = [&](std::size_t i, std::size_t j) {
+  return SparseGraph<S>(sc.size(), sc.edges, sc.undirected, [&](std::size_t i, std::size_t j) {
     return (sc.uavs[i].formation_offset - sc.uavs[j].formation_offset).norm();
-  };
-  std::vector<SparseEntry<S>> entries;
-  if (sc.uses_edges()) {
-    entries.reserve(sc.undirected ? 2 * sc.edges.size() : sc.edges.size());
-    for (const GraphEdge<S>& e : sc.edges) {
-      if (e.i >= n || e.j >= n || e.i == e.j) continue;
-      const S d = e.expected_distance ? *e.expected_distance : offsets_distance(e.i, e.j);
-      entries.push_back({e.i, e.j, e.weight, d});
-      if (sc.undirected)
-        entries.push_back(
-            {e.j, e.i, e.weight, e.expected_distance ? d : offsets_distance(e.j, e.i)});
-    }
-    return SparseGraph<S>(n, std::move(entries));
-  }
-  const auto ni = static_cast<Eigen::Index>(n);
-  if (sc.adjacency.rows() != ni || sc.adjacency.cols() != ni) return SparseGraph<S>(n, {});
-  const bool matrix = sc.expected_distance.rows() == ni && sc.expected_distance.cols() == ni;
-  return SparseGraph<S>::from_dense(sc.adjacency, [&](std::size_t i, std::size_t j) {
-    return matrix ? sc.expected_distance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j))
-                  : offsets_distance(i, j);
   });
 }
 
-/// The per-UAV configuration that scenario gives UAV k (id k + 1): its row of A as links, in
-/// ascending j. `links`: graph_links(sc), built once for all UAVs (O(links of k) per call).
+/// The per-UAV configuration that scenario gives UAV k (id k + 1): its row of A as links (UAV
+/// ids), in ascending j. `links`: graph_links(sc), built once for all UAVs (O(links of k) per
+/// call).
 template <class S>
 UavSetup<S> make_setup(const Scenario<S>& sc, const SparseGraph<S>& links, std::size_t k) {
   UavSetup<S> u;
@@ -166,28 +124,17 @@ UavSetup<S> make_setup(const Scenario<S>& sc, const SparseGraph<S>& links, std::
   u.formation_offset = sc.uavs[k].formation_offset;
   u.expected_velocity = sc.uavs[k].expected_velocity;
   if (k < links.size()) {
-    u.links.reserve(links.links(k).size());
-    for (const auto& l : links.links(k))
-      u.links.push_back({static_cast<int>(l.j) + 1, l.weight, l.expected_distance});
+    u.links.assign(links.links(k).begin(), links.links(k).end());
+    for (Link<S>& l : u.links) ++l.neighbour;  // sender index j -> UAV id j + 1
   }
   return u;
 }
 
-/// The same for one UAV without prepared link lists: O(n) with the dense form, O(n + e log e)
-/// with `edges` (so a loop over every UAV should call graph_links() once instead).
+/// The same for one UAV without prepared link lists: O(n + e log e) (so a loop over every UAV
+/// should call graph_links() once instead).
 template <class S>
 UavSetup<S> make_setup(const Scenario<S>& sc, std::size_t k) {
-  if (sc.uses_edges()) return make_setup(sc, graph_links(sc), k);
-  UavSetup<S> u;
-  u.id = static_cast<int>(k) + 1;
-  u.target = sc.uavs[k].target;
-  u.formation_offset = sc.uavs[k].formation_offset;
-  u.expected_velocity = sc.uavs[k].expected_velocity;
-  for (std::size_t j = 0; j < sc.size(); ++j)
-    if (j != k && sc.adjacency(k, j) > S(0))
-      u.links.push_back(
-          {static_cast<int>(j) + 1, sc.adjacency(k, j), sc.expected_distance_between(k, j)});
-  return u;
+  return make_setup(sc, graph_links(sc), k);
 }
 
 namespace detail {
@@ -287,53 +234,30 @@ ConfigIssues validate(const Scenario<S>& sc) {
     validate(sc.obstacles[k], "obstacles[" + std::to_string(k) + "]", out);
   }
 
-  // Graph, dense: square n x n, weights >= 0, zero diagonal, symmetric if undirected, spanning
-  // tree. Sparse: ids in range, no self loops or repeats, weights > 0, spanning tree.
-  const auto ni = static_cast<Eigen::Index>(n);
+  // Graph: ids in range, no self loops or repeats, weights > 0, spanning tree.
   bool graph_ok = false;
-  if (sc.adjacency.size() > 0 && !sc.edges.empty()) {
-    c.add("graph.edges", "give either graph.adjacency or graph.edges, not both");
-  } else if (sc.uses_edges()) {
+  if (sc.edges.empty() && n > 1) {
+    c.add("graph.adjacency", "missing: give graph.adjacency (" + std::to_string(n) + " x " +
+                                 std::to_string(n) + ") or graph.edges (the links)");
+  } else if (n > 0) {
     const std::size_t before = out.size();
     detail::validate_edges(sc, c);
-    if (sc.expected_distance.size() > 0)
-      c.add("graph.expected_distance",
-            "an n x n matrix goes with graph.adjacency; with graph.edges give each edge's "
-            "expected distance (GraphEdge::expected_distance)");
     if (out.size() == before && !graph_links(sc).has_spanning_tree(sc.undirected))
       c.add("graph.edges",
             "the graph has no spanning tree (assumption 3): some UAV receives no information "
             "from the others");
     graph_ok = true;
-  } else if (sc.adjacency.rows() != ni || sc.adjacency.cols() != ni) {
-    c.add("graph.adjacency", sc.adjacency.size() == 0 && n > 0
-                                 ? "missing: give graph.adjacency (" + std::to_string(n) + " x " +
-                                       std::to_string(n) + ") or graph.edges (the links)"
-                                 : "must be " + std::to_string(n) + " x " + std::to_string(n) +
-                                       " (one row and column per UAV), got " +
-                                       std::to_string(sc.adjacency.rows()) + " x " +
-                                       std::to_string(sc.adjacency.cols()));
-  } else {
-    for (const auto& e : CommunicationGraph<S>::validate(sc.adjacency, sc.undirected))
-      c.add("graph.adjacency" + e.path, e.message);
-    if (sc.expected_distance.size() > 0 &&
-        (sc.expected_distance.rows() != ni || sc.expected_distance.cols() != ni))
-      c.add("graph.expected_distance", "must be " + std::to_string(n) + " x " + std::to_string(n));
-    else
-      graph_ok = true;
   }
   if (graph_ok && out.empty()) {
     const SparseGraph<S> links = graph_links(sc);
-    const bool matrix = !sc.uses_edges() && sc.expected_distance.size() > 0;
     for (std::size_t k = 0; k < n; ++k) {
-      // (With edges, a d_uij the edge gives was checked above: any left is from the offsets.)
-      for (const auto& l : links.links(k)) {
+      // A d_uij an edge gives was checked above: any left is from the offsets.
+      for (const Link<S>& l : links.links(k)) {
         const S d = l.expected_distance;
+        const std::size_t j = SparseGraph<S>::sender(l);
         if (!(std::isfinite(d) && d > S(0)))
-          c.add(matrix ? "graph.expected_distance[" + std::to_string(k) + "][" +
-                             std::to_string(l.j) + "]"
-                       : "uavs[" + std::to_string(l.j) + "].offset",
-                "linked UAVs " + std::to_string(k + 1) + " and " + std::to_string(l.j + 1) +
+          c.add("uavs[" + std::to_string(j) + "].offset",
+                "linked UAVs " + std::to_string(k + 1) + " and " + std::to_string(j + 1) +
                     " need an expected distance d_uij > 0, got " + detail::format_value(d));
       }
       // Controller parameters are shared: report them once; per-UAV vectors per UAV.
