@@ -6,6 +6,8 @@
 #   scripts/test.sh [--sanitize] -R cli     further arguments go to ctest
 #
 # Environment: IAPF_CMAKE_ARGS (extra configure arguments, word-split), CTEST_PARALLEL_LEVEL,
+# IAPF_TEST_OPT (the test programs' optimisation flags in the Release build, default -O1; empty:
+# -O3 like everything else),
 # IAPF_SKIP_DEPS=1, IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
 # "-O1 -g1").
 set -euo pipefail
@@ -32,8 +34,11 @@ if [[ "$sanitize" == 1 ]]; then
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else
   build_dir=build
-  # The benchmarks too: ctest runs them once, briefly (bench.smoke), so they cannot rot.
-  cfg=(-DCMAKE_BUILD_TYPE=Release -DIAPF_SANITIZE=OFF -DIAPF_BUILD_BENCH=ON)
+  # The benchmarks too: ctest runs them once, briefly (bench.smoke), so they cannot rot. The test
+  # programs at -O1 (IAPF_TEST_OPT): they compile in ~60 % of the time; iapf_sim, which the cli.*
+  # tests run, and the benchmarks stay -O3 (docs/performance.md, "The test command's time").
+  cfg=(-DCMAKE_BUILD_TYPE=Release -DIAPF_SANITIZE=OFF -DIAPF_BUILD_BENCH=ON
+       "-DIAPF_TEST_OPT=${IAPF_TEST_OPT--O1}")
 fi
 
 cmake -S . -B "$build_dir" "${cfg[@]}" -DIAPF_BUILD_TESTS=ON -DIAPF_BUILD_CLI=ON "${extra[@]}"

@@ -1,6 +1,20 @@
 find_package(Catch2 REQUIRED)  # 2.x: Catch2::Catch2, and Catch.cmake on CMAKE_MODULE_PATH
 include(Catch)
 
+# The test programs' optimisation level, separately from everything a user runs: iapf_sim (which
+# the cli.* tests drive), the benchmarks and the headers' consumers keep the build type's. -O1
+# compiles the test programs in about 60 % of -O3's time (docs/performance.md, "The test
+# command's time"); IEEE arithmetic without -ffast-math gives the same results at any level.
+set(IAPF_TEST_OPT "" CACHE STRING
+    "Optimisation flags of the unit-test programs only, e.g. -O1 (empty: the build type's)")
+function(iapf_configure_test_program target)
+  iapf_configure_own_target(${target})
+  if(IAPF_TEST_OPT)
+    separate_arguments(_opt UNIX_COMMAND "${IAPF_TEST_OPT}")
+    target_compile_options(${target} PRIVATE ${_opt})
+  endif()
+endfunction()
+
 # ---------------------------------------------------------------------------------------------
 # Unit tests, laid out like the headers: tests/test_X.cpp and tests/fields/ test include/iapf/X.hpp
 # and fields/ (iapf::core), tests/fcl/ and tests/sim/ the other two layers. Two executables, so
@@ -31,7 +45,7 @@ foreach(_layer core sim)
   add_executable(iapf_${_layer}_tests $<TARGET_OBJECTS:iapf_catch_main>
                  ${IAPF_${_LAYER}_TEST_SOURCES})
   target_include_directories(iapf_${_layer}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  iapf_configure_own_target(iapf_${_layer}_tests)
+  iapf_configure_test_program(iapf_${_layer}_tests)
   target_compile_definitions(iapf_${_layer}_tests PRIVATE
     IAPF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # e.g. to load scenarios/*.yaml fixtures
   catch_discover_tests(iapf_${_layer}_tests EXTRA_ARGS --warn NoTests
@@ -93,7 +107,7 @@ iapf_watch_file(_iapf_has_no_alloc "${CMAKE_CURRENT_SOURCE_DIR}/no_alloc/no_allo
 if(_iapf_has_no_alloc)
   add_executable(iapf_no_alloc no_alloc/no_alloc.cpp)
   target_link_libraries(iapf_no_alloc PRIVATE iapf::iapf)
-  iapf_configure_own_target(iapf_no_alloc)
+  iapf_configure_test_program(iapf_no_alloc)
   # Eigen's EIGEN_RUNTIME_NO_MALLOC check is an eigen_assert, i.e. gone under NDEBUG (Release),
   # and Eigen allocates with std::malloc, which the counting operator new does not see. Keep
   # assertions on in this program so the check stays live in every build type.

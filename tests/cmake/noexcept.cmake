@@ -14,7 +14,7 @@ if(MSVC)
 endif()
 add_executable(iapf_noexcept EXCLUDE_FROM_ALL "${PROJECT_SOURCE_DIR}/tests/noexcept/noexcept.cpp")
 target_link_libraries(iapf_noexcept PRIVATE iapf::core)
-iapf_configure_own_target(iapf_noexcept)
+iapf_configure_test_program(iapf_noexcept)
 target_compile_options(iapf_noexcept PRIVATE -fno-exceptions -fno-rtti)
 
 set(_iapf_noexcept_script "${CMAKE_CURRENT_BINARY_DIR}/noexcept_build_and_run.cmake")

@@ -11,7 +11,7 @@ if(NOT _iapf_has_property)
 endif()
 add_executable(iapf_property_tests "${PROJECT_SOURCE_DIR}/tests/property/property_tests.cpp")
 target_link_libraries(iapf_property_tests PRIVATE iapf::iapf Catch2::Catch2)
-iapf_configure_own_target(iapf_property_tests)
+iapf_configure_test_program(iapf_property_tests)
 catch_discover_tests(iapf_property_tests
   TEST_PREFIX "property."
   EXTRA_ARGS --warn NoTests

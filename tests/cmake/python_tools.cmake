@@ -57,3 +57,14 @@ add_test(NAME python.reproduce
 set_tests_properties(python.reproduce PROPERTIES
   LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77
   FIXTURES_REQUIRED iapf_python_venv)
+
+#   python.replay      tools/replay.py on the diamond in headless chromium (the test runs
+#                      scripts/install-browser.sh): two slider positions drawn and different, an
+#                      empty and truncated HTML rejected, offline, sizes; 77 = no browser/plotly
+add_test(NAME python.replay
+  COMMAND "${Python3_EXECUTABLE}" "${_iapf_py_dir}/test_replay.py"
+          $<TARGET_FILE:iapf_sim> "${_iapf_py_out}/replay")
+set_tests_properties(python.replay PROPERTIES
+  LABELS python TIMEOUT 900 SKIP_RETURN_CODE 77
+  FIXTURES_REQUIRED iapf_python_venv
+  RESOURCE_LOCK iapf_browser)
