@@ -15,7 +15,7 @@
 # when they are missing and cannot be installed (ctest SKIP_RETURN_CODE), 1 on any failure.
 # Environment: IAPF_ARM_JOBS (build parallelism, default 1), IAPF_ARM_BUILD_TYPE (default
 # Release, as scripts/test.sh's host build), IAPF_ARM_TEST_ARGS (extra arguments for the Catch2
-# runner, e.g. a test spec for a quicker run: '~*brute-force*').
+# runner, e.g. a test spec for a partial run: '~*brute-force*').
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$PWD
