@@ -103,19 +103,27 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # No-allocation proof (STYLE habit 3): its own program, since EIGEN_RUNTIME_NO_MALLOC must hold in
 # every translation unit and its counting operator new is global. Exit status 0 = no allocation.
-iapf_watch_file(_iapf_has_no_alloc "${CMAKE_CURRENT_SOURCE_DIR}/no_alloc/no_alloc.cpp")
-if(_iapf_has_no_alloc)
-  add_executable(iapf_no_alloc no_alloc/no_alloc.cpp)
-  target_link_libraries(iapf_no_alloc PRIVATE iapf::iapf)
-  iapf_configure_test_program(iapf_no_alloc)
-  # Eigen's EIGEN_RUNTIME_NO_MALLOC check is an eigen_assert, i.e. gone under NDEBUG (Release),
-  # and Eigen allocates with std::malloc, which the counting operator new does not see. Keep
-  # assertions on in this program so the check stays live in every build type.
-  if(NOT MSVC)
-    target_compile_options(iapf_no_alloc PRIVATE -UNDEBUG)
+# Two programs: the controller alone (iapf::core, Eigen only; tests/arm/ also cross-builds it for
+# aarch64) and the simulator. Eigen's EIGEN_RUNTIME_NO_MALLOC check is an eigen_assert, i.e. gone
+# under NDEBUG, and Eigen allocates with std::malloc, which the counting operator new does not
+# see: assertions stay on in every build type (the sources #error under NDEBUG).
+foreach(_proof no_alloc_core no_alloc)
+  iapf_watch_file(_iapf_has_proof "${CMAKE_CURRENT_SOURCE_DIR}/no_alloc/${_proof}.cpp")
+  if(NOT _iapf_has_proof)
+    continue()
   endif()
-  add_test(NAME no_alloc COMMAND iapf_no_alloc)
-  set_tests_properties(no_alloc PROPERTIES TIMEOUT 300)
+  add_executable(iapf_${_proof} no_alloc/${_proof}.cpp)
+  iapf_configure_test_program(iapf_${_proof})
+  target_compile_options(iapf_${_proof} PRIVATE $<IF:$<CXX_COMPILER_ID:MSVC>,/UNDEBUG,-UNDEBUG>)
+  add_test(NAME ${_proof} COMMAND iapf_${_proof})
+  set_tests_properties(${_proof} PROPERTIES TIMEOUT 300)
+endforeach()
+if(TARGET iapf_no_alloc_core)
+  target_link_libraries(iapf_no_alloc_core PRIVATE iapf::core)
+  set_tests_properties(no_alloc_core PROPERTIES LABELS core)
+endif()
+if(TARGET iapf_no_alloc)
+  target_link_libraries(iapf_no_alloc PRIVATE iapf::iapf)
 endif()
 
 # ---------------------------------------------------------------------------------------------
