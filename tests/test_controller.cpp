@@ -1,3 +1,4 @@
+// Tests include/iapf/controller.hpp.
 // The per-UAV control law (Eq. 27) and the baselines of §5.2, as one UAV computes it on board.
 #include <catch2/catch.hpp>
 #include <limits>
@@ -5,7 +6,6 @@
 #include <vector>
 
 #include "iapf/controller.hpp"
-#include "iapf/dynamics.hpp"
 #include "support/diamond_uav.hpp"
 
 using namespace iapf;
@@ -229,19 +229,6 @@ TEST_CASE("a non-finite own state gives a zero command and says so", "[controlle
   const ControlOutput<double> out = c.step(in);
   CHECK(out.invalid_state);
   CHECK(out.acceleration.isZero());
-}
-
-TEST_CASE("the integrator holds |v| <= v_max (Eq. 1) and is semi-implicit Euler (Eq. 2)",
-          "[dynamics]") {
-  DynamicsParams<double> p;
-  p.max_speed = 10;
-  AgentState<double> s;
-  s.velocity = Vec3<double>(3, 0, 0);
-  const AgentState<double> a = integrate(s, Vec3<double>(0, 20, 0), 0.1, p);
-  CHECK(a.velocity.isApprox(Vec3<double>(3, 2, 0)));
-  CHECK(a.position.isApprox(0.1 * a.velocity));  // x+ uses v+
-  const AgentState<double> b = integrate(s, Vec3<double>(1e6, 0, 0), 0.1, p);
-  CHECK(b.velocity.norm() == Approx(10.0));
 }
 
 TEMPLATE_TEST_CASE(

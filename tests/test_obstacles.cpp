@@ -683,3 +683,28 @@ TEST_CASE("the queries are noexcept", "[obstacles]") {
   STATIC_REQUIRE(std::is_aggregate_v<Obstacle<float>>);
   STATIC_REQUIRE(std::is_aggregate_v<ObstacleTrack<double>>);
 }
+
+// =============================================================================================
+// Bounding boxes (the broadphase's culling)
+
+using iapf::Box3;
+
+TEST_CASE("an obstacle's bounding box holds its whole surface", "[broadphase]") {
+  std::mt19937_64 g(8);
+  std::uniform_real_distribution<double> u(-100, 100);
+  for (int k = 0; k < 3000; ++k) {
+    Obstacle<double> o;
+    o.shape = static_cast<ObstacleShape>(k % 3);
+    o.position = {u(g), u(g), u(g)};
+    o.radius = 1 + std::abs(u(g)) / 4;
+    o.height = 1 + std::abs(u(g));
+    const Box3<double> box = bounding_box(o);
+    // The closest surface point of any outside point lies on the surface, hence in the box; and
+    // the box distance never exceeds the surface distance (what makes culling conservative).
+    const Vec3<double> p(u(g) * 2, u(g) * 2, u(g) * 2);
+    const SurfacePoint<double> sp = closest_surface_point(o, p);
+    CHECK(box.inflated(1e-9).squared_distance(sp.point) == 0.0);
+    if (sp.signed_distance > 0)
+      CHECK(std::sqrt(box.squared_distance(p)) <= sp.signed_distance + 1e-9);
+  }
+}

@@ -1,3 +1,4 @@
+// Tests include/iapf/sim/metrics.hpp.
 // Run metrics (metrics.hpp, docs/metrics.md) on hand-made trajectories with known answers: the
 // accumulator is fed states that no controller produced, so every expected value follows from
 // the definitions alone. Times are t = k dt with dt = 0.05 s, as the simulator makes them.
@@ -7,32 +8,13 @@
 #include <vector>
 
 #include "iapf/sim/metrics.hpp"
-#include "iapf/sim/simulator.hpp"
+#include "support/bare_scenario.hpp"
+#include "support/crowded_scenario.hpp"
 
 using namespace iapf;
+using namespace iapf_test;
 
 namespace {
-
-template <class S>
-constexpr S kDt = S(0.05);
-
-/// n UAVs, no obstacles, targets far away (nobody arrives), all pairs unlinked.
-template <class S>
-Scenario<S> bare(std::size_t n) {
-  Scenario<S> sc;
-  sc.uavs.resize(n);
-  for (std::size_t k = 0; k < n; ++k) sc.uavs[k].target = Vec3<S>(S(1000), S(0), S(0));
-  sc.dt = kDt<S>;
-  sc.safety_distance = S(2);
-  sc.stop.arrival_tolerance = S(2);
-  return sc;
-}
-
-/// a_ij = a_ji = 1 (the scenario's graph is undirected).
-template <class S>
-void link(Scenario<S>& sc, Eigen::Index i, Eigen::Index j) {
-  sc.edges.push_back({std::size_t(i), std::size_t(j), S(1), std::nullopt});
-}
 
 /// a_ij of the scenario's (undirected) graph.
 template <class S>
@@ -40,15 +22,6 @@ S weight(const Scenario<S>& sc, std::size_t i, std::size_t j) {
   for (const GraphEdge<S>& e : sc.edges)
     if ((e.i == i && e.j == j) || (e.i == j && e.j == i)) return e.weight;
   return S(0);
-}
-
-template <class S>
-ObstacleTrack<S> sphere(Vec3<S> centre, S radius) {
-  ObstacleTrack<S> t;
-  t.body.shape = ObstacleShape::sphere;
-  t.body.position = centre;
-  t.body.radius = radius;
-  return t;
 }
 
 /// Feeds observe() with states(k) at t = k dt for k = 0..last; obstacles from their tracks.
@@ -458,68 +431,13 @@ TEST_CASE("the consensus term of V(t) is 1/4 gamma1 sum a_ij ||x_hat_i - x_hat_j
   CHECK(v.repulsive == 0.0);
 }
 
-TEST_CASE("the simulator observes every step, and metrics.enabled = false turns that off",
-          "[metrics]") {
-  Scenario<double> sc;
-  sc.uavs.resize(2);
-  sc.uavs[0].start.position = {0, -10, 20};
-  sc.uavs[1].start.position = {0, 10, 20};
-  sc.uavs[0].formation_offset = {0, -10, 0};
-  sc.uavs[1].formation_offset = {0, 10, 0};
-  sc.uavs[0].target = {100, -10, 20};
-  sc.uavs[1].target = {100, 10, 20};
-  sc.edges = {{0, 1, 1.0, std::nullopt}};
-  sc.obstacles.push_back(sphere<double>({50, 0, 20}, 4));
-  sc.controller.attractive.switch_distance = 20;
-  sc.controller.repulsive.d_min = 1;
-  sc.controller.repulsive.d_max = 10;
-  sc.controller.inter_uav.d_min = 2;
-  sc.controller.inter_uav.d_max = 50;
-  sc.controller.velocity_damping = 0.5;
-  sc.dynamics.max_speed = 10;
-  sc.duration = 40;
-  sc.safety_distance = 2;
-  sc.stop.arrival_tolerance = 2;
-
-  Simulator<double> sim(sc);
-  while (!sim.finished()) sim.step();
-  const FormationMetrics<double>& fm = sim.metrics();
-  CHECK(fm.observations() == sim.step_count() + 1);
-  CHECK(fm.last_time() == sim.time());
-  CHECK(fm.min_separation_seen().distance == sim.statistics().min_separation_seen().distance);
-  CHECK(fm.min_separation_time() == sim.statistics().min_separation_time());
-  CHECK(fm.min_clearance_seen().distance == sim.statistics().min_clearance_seen().distance);
-  CHECK(fm.obstacle_clearance(0).distance == fm.min_clearance_seen().distance);
-  CHECK(fm.last_obstacle_encounter().has_value());  // the sphere sits between the two paths
-  CHECK(fm.uav_uav_collisions().count == 0);
-  CHECK(fm.uav_obstacle_collisions().count == 0);
-
-  sc.metrics.enabled = false;
-  Simulator<double> off(sc);
-  while (!off.finished()) off.step();
-  CHECK(off.metrics().observations() == 0);
-  CHECK(off.step_count() == sim.step_count());
-  CHECK(off.statistics().min_separation_seen().distance ==
-        sim.statistics().min_separation_seen().distance);
-  CHECK(off.statistics().min_clearance_seen().distance ==
-        sim.statistics().min_clearance_seen().distance);
-}
-
-TEST_CASE("validate names each bad metrics threshold by its key path", "[metrics]") {
-  Scenario<double> sc = bare<double>(1);
-  sc.metrics.formation_tolerance = 0;
-  sc.metrics.velocity_tolerance = -1;
-  sc.metrics.hold_time = std::numeric_limits<double>::infinity();
-  sc.metrics.stagnation_speed = std::nan("");
-  sc.metrics.stagnation_time = -5;
-  sc.metrics.encounter_distance = -1;
-  std::vector<std::string> paths;
-  for (const ConfigIssue& i : validate(sc))
-    if (i.path.rfind("metrics.", 0) == 0) paths.push_back(i.path);
-  CHECK(paths == std::vector<std::string>{"metrics.formation_tolerance",
-                                          "metrics.velocity_tolerance", "metrics.hold_time",
-                                          "metrics.stagnation_speed", "metrics.stagnation_time",
-                                          "metrics.encounter_distance"});
-  sc.metrics = MetricParams<double>{};
-  for (const ConfigIssue& i : validate(sc)) CHECK(i.path.rfind("metrics.", 0) != 0);
+TEST_CASE("FormationMetrics::edges lists the graph edges a < b in order", "[metrics]") {
+  const Scenario<double> sc = crowded(12, 0, 200, Algorithm::iapf_consensus, 25);
+  const FormationMetrics<double> fm(sc);
+  std::vector<IndexPair> want;
+  for (std::size_t a = 0; a < sc.size(); ++a)
+    for (std::size_t b = a + 1; b < sc.size(); ++b)
+      if (fm.linked(a, b)) want.emplace_back(std::uint32_t(a), std::uint32_t(b));
+  CHECK(want.size() == 24);  // ring i +- 1, i +- 2 over 12 UAVs
+  CHECK(fm.edges() == want);
 }

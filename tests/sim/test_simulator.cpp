@@ -1,104 +1,24 @@
+// Tests include/iapf/sim/simulator.hpp.
 // The simulator at scale: the broadphase (grid + bounding-volume trees) and the thread pool change
 // how a step is computed, never what. Every claim here is an exact (bitwise) equality with the
-// all-pairs, single-thread reference; a tolerance would hide a culled interaction.
+// all-pairs, single-thread reference; a tolerance would hide a culled interaction. Also: the
+// simulator feeds the metrics, and a graph given as edges runs as the same graph given densely.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
 #include <iapf/all.hpp>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "support/bare_scenario.hpp"
+#include "support/crowded_scenario.hpp"
+#include "support/same_bits.hpp"
+
 using namespace iapf;
+using namespace iapf_test;
 
 namespace {
-
-template <class T>
-bool same_bits(const T& a, const T& b) {
-  return std::memcmp(&a, &b, sizeof(T)) == 0;
-}
-
-bool same_bits(const Vec3<double>& a, const Vec3<double>& b) {
-  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
-}
-
-/// The ring graph i +- 1, i +- 2 of n UAVs as a dense adjacency matrix (unit weights).
-MatrixX<double> ring_adjacency(std::size_t n) {
-  const auto ni = static_cast<Eigen::Index>(n);
-  MatrixX<double> a = MatrixX<double>::Zero(ni, ni);
-  for (Eigen::Index i = 0; i < ni; ++i)
-    for (Eigen::Index s : {1, 2}) {
-      const Eigen::Index j = (i + s) % ni;
-      if (j != i) a(i, j) = a(j, i) = 1;
-    }
-  return a;
-}
-
-/// Gives the scenario a graph as the YAML loader converts graph.adjacency (and a matrix
-/// graph.expected_distance): the matrix checked, then every a_ij > 0 as a directed edge.
-void set_adjacency(Scenario<double>& sc, const MatrixX<double>& a, bool undirected,
-                   const MatrixX<double>* d = nullptr) {
-  REQUIRE(validate_adjacency(a, undirected).empty());
-  sc.edges = edges_from_adjacency(a, d);
-  sc.undirected = false;
-}
-
-/// A crowded world: n UAVs and m obstacles in a cube of side `side`, so that most UAVs sense
-/// others and many fly through obstacle fields; a ring graph i +- 1, i +- 2 (ring_adjacency(),
-/// undirected); one obstacle in four moving. Seeded: the same scenario on every run.
-Scenario<double> crowded(std::size_t n, std::size_t m, double side, Algorithm algorithm,
-                         unsigned seed) {
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> u(0, side);
-  Scenario<double> sc;
-  sc.controller.algorithm = algorithm;
-  sc.controller.repulsive.d_min = 2;
-  sc.controller.repulsive.d_max = 20;
-  sc.controller.classic.influence_distance = 20;
-  sc.controller.inter_uav.d_min = 3;
-  sc.controller.inter_uav.d_max = 60;
-  sc.controller.inter_uav.inner_region = InnerRegion::barrier;
-  sc.controller.inter_uav.attraction = InterUavAttraction::deviation;
-  sc.controller.unlinked_weight = 1;
-  sc.controller.velocity_damping = 0.5;
-  sc.controller.scales.length_unit = 10;
-  sc.dynamics.max_speed = 10;
-  sc.dt = 0.05;
-  sc.duration = 1e6;
-  sc.safety_distance = 4;  // some pairs come closer: collision episodes get exercised
-  sc.stop.when_all_arrived = false;
-  for (std::size_t o = 0; o < m; ++o) {
-    ObstacleTrack<double> t;
-    t.body.shape = static_cast<ObstacleShape>(o % 3);
-    t.body.radius = 4 + 4 * static_cast<double>(o % 4);
-    t.body.height = side / 2;
-    t.body.position = {u(g), u(g), t.body.shape == ObstacleShape::sphere ? u(g) : 0.0};
-    if (o % 4 == 0) {
-      t.moving = true;
-      t.end = t.body.position + Vec3<double>(60, -40, 10);
-      t.speed = 6;
-    }
-    sc.obstacles.push_back(t);
-  }
-  while (sc.uavs.size() < n) {
-    UavSpec<double> s;
-    s.start.position = {u(g), u(g), 5 + u(g)};
-    s.start.velocity = {1, 0.5, 0};
-    s.target = s.start.position + Vec3<double>(-150, 80, 0);
-    bool ok = true;
-    for (const auto& other : sc.uavs)
-      ok = ok && (other.start.position - s.start.position).norm() >= 2 * sc.safety_distance;
-    for (const auto& t : sc.obstacles)
-      ok = ok && closest_surface_point(t.at(0), s.start.position).signed_distance > 3 &&
-           (t.moving || closest_surface_point(t.body, s.target).signed_distance > 3);
-    if (!ok) continue;
-    s.formation_offset = s.start.position;
-    sc.uavs.push_back(s);
-  }
-  set_adjacency(sc, ring_adjacency(n), true);
-  return sc;
-}
 
 /// Steps both simulators `steps` times and requires every state, control output and proximity
 /// result to be the same bits at every step, then the same metrics at the end.
@@ -194,125 +114,6 @@ TEST_CASE("trajectories are bit-identical whatever the thread count", "[simulato
   require_identical_runs(one, all_pairs_threaded, 40);
 }
 
-TEST_CASE("broadphase proximity equals the all-pairs scan, with ties, coincident, far and NaN UAVs",
-          "[broadphase]") {
-  std::mt19937_64 g(21);
-  std::uniform_real_distribution<double> u(-200, 200);
-  for (int trial = 0; trial < 40; ++trial) {
-    const std::size_t n = 1 + static_cast<std::size_t>(trial * 7 % 97);
-    std::vector<AgentState<double>> states(n);
-    for (auto& s : states) s.position = {u(g), u(g), u(g)};
-    // On a coarse lattice, so that equal distances (ties) are common.
-    if (trial % 3 == 0)
-      for (auto& s : states) s.position = (s.position / 25).array().round().matrix() * 25;
-    if (n > 3) states[1].position = states[2].position;  // coincident pair
-    if (n > 5) states[4].position = {1e7, -3e6, 2e5};    // a far outlier
-    if (n > 7) states[6].position.x() = std::numeric_limits<double>::quiet_NaN();
-    std::vector<Obstacle<double>> obstacles(static_cast<std::size_t>(trial % 11));
-    for (std::size_t o = 0; o < obstacles.size(); ++o) {
-      obstacles[o].shape = static_cast<ObstacleShape>(o % 3);
-      obstacles[o].position = {u(g), u(g), o % 3 == 0 ? u(g) : -100.0};
-      obstacles[o].radius = 5 + 30 * static_cast<double>(o % 4);
-      obstacles[o].height = 150;
-    }
-    const Span<const AgentState<double>> st(states.data(), n);
-    const Span<const Obstacle<double>> ob(obstacles.data(), obstacles.size());
-    const double safety = 30;
-
-    Proximity<double> ref;
-    all_pairs_proximity(st, ob, safety, ref);
-
-    Broadphase<double> bp;
-    bp.reset(n, ob, std::vector<char>(obstacles.size(), 0));
-    bp.update_uavs(st, 40 + 20 * (trial % 4));
-    Proximity<double> px;
-    px.uav_nearest.resize(n);
-    px.obstacle_nearest.resize(obstacles.size());
-    for (std::size_t i = 0; i < n; ++i)
-      px.uav_nearest[i] = bp.nearest_uav(st, i, safety, px.close_pairs);
-    for (std::size_t o = 0; o < obstacles.size(); ++o)
-      px.obstacle_nearest[o] =
-          bp.nearest_uav(obstacles[o], static_cast<std::uint32_t>(o), px.inside_pairs);
-    detail::reduce_proximity(px);
-
-    INFO("trial " << trial << ", n " << n);
-    for (std::size_t i = 0; i < n; ++i) {
-      INFO("UAV " << i);
-      CHECK(same_bits(px.uav_nearest[i].distance, ref.uav_nearest[i].distance));
-      CHECK(px.uav_nearest[i].index == ref.uav_nearest[i].index);
-    }
-    for (std::size_t o = 0; o < obstacles.size(); ++o) {
-      CHECK(same_bits(px.obstacle_nearest[o].distance, ref.obstacle_nearest[o].distance));
-      CHECK(px.obstacle_nearest[o].index == ref.obstacle_nearest[o].index);
-    }
-    CHECK(px.close_pairs == ref.close_pairs);
-    CHECK(px.inside_pairs == ref.inside_pairs);
-    CHECK(px.separation.uav_a == ref.separation.uav_a);
-    CHECK(px.separation.uav_b == ref.separation.uav_b);
-    CHECK(px.clearance.uav == ref.clearance.uav);
-    CHECK(px.clearance.obstacle == ref.clearance.obstacle);
-    // ...and the scan agrees with the metrics' own all-pairs functions.
-    CHECK(same_bits(ref.separation.distance, min_separation(st).distance));
-    CHECK(ref.separation.uav_a == min_separation(st).uav_a);
-    CHECK(ref.separation.uav_b == min_separation(st).uav_b);
-    CHECK(same_bits(ref.clearance.distance, min_clearance(st, ob).distance));
-    CHECK(ref.clearance.uav == min_clearance(st, ob).uav);
-    CHECK(ref.clearance.obstacle == min_clearance(st, ob).obstacle);
-  }
-}
-
-TEST_CASE("a grid box query visits exactly the points in the box, each once", "[broadphase]") {
-  std::mt19937_64 g(5);
-  std::uniform_real_distribution<double> u(-500, 500);
-  std::vector<Vec3<double>> pts(700);
-  for (auto& p : pts) p = {u(g), u(g), u(g) / 10};
-  pts[3] = {1e12, 0, 0};  // a huge spread forces coarser cells
-  PointGrid<double> grid;
-  grid.reserve(pts.size());
-  for (double cell : {7.0, 60.0, 2000.0}) {
-    grid.build(
-        pts.size(), [&](std::size_t i) -> const Vec3<double>& { return pts[i]; }, cell);
-    for (int q = 0; q < 200; ++q) {
-      const Vec3<double> c(u(g), u(g), u(g) / 10);
-      const double r = q % 10 == 0 ? 2e12 : std::abs(u(g)) / 4;
-      const Box3<double> box = Box3<double>::around(c, r);
-      std::vector<std::size_t> got, want;
-      grid.for_each_in_box(box, [&](std::size_t i, const Vec3<double>& p) {
-        CHECK(same_bits(p, pts[i]));
-        if ((box.lo.array() <= p.array()).all() && (p.array() <= box.hi.array()).all())
-          got.push_back(i);
-      });
-      for (std::size_t i = 0; i < pts.size(); ++i)
-        if ((box.lo.array() <= pts[i].array()).all() && (pts[i].array() <= box.hi.array()).all())
-          want.push_back(i);
-      std::vector<std::size_t> sorted = got;
-      std::sort(sorted.begin(), sorted.end());
-      CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());  // no duplicates
-      CHECK(sorted == want);
-    }
-  }
-}
-
-TEST_CASE("an obstacle's bounding box holds its whole surface", "[broadphase]") {
-  std::mt19937_64 g(8);
-  std::uniform_real_distribution<double> u(-100, 100);
-  for (int k = 0; k < 3000; ++k) {
-    Obstacle<double> o;
-    o.shape = static_cast<ObstacleShape>(k % 3);
-    o.position = {u(g), u(g), u(g)};
-    o.radius = 1 + std::abs(u(g)) / 4;
-    o.height = 1 + std::abs(u(g));
-    const Box3<double> box = bounding_box(o);
-    // The closest surface point of any outside point lies on the surface, hence in the box; and
-    // the box distance never exceeds the surface distance (what makes culling conservative).
-    const Vec3<double> p(u(g) * 2, u(g) * 2, u(g) * 2);
-    const SurfacePoint<double> sp = closest_surface_point(o, p);
-    CHECK(box.inflated(1e-9).squared_distance(sp.point) == 0.0);
-    if (sp.signed_distance > 0)
-      CHECK(std::sqrt(box.squared_distance(p)) <= sp.signed_distance + 1e-9);
-  }
-}
-
 namespace {
 
 /// Requires sim.lyapunov() and the proximity overload of FormationMetrics::instant() to give the
@@ -381,43 +182,9 @@ TEST_CASE("Simulator::lyapunov and instant(proximity) equal the all-pairs metric
   }
 }
 
-TEST_CASE("FormationMetrics::edges lists the graph edges a < b in order", "[metrics]") {
-  const Scenario<double> sc = crowded(12, 0, 200, Algorithm::iapf_consensus, 25);
-  const FormationMetrics<double> fm(sc);
-  std::vector<IndexPair> want;
-  for (std::size_t a = 0; a < sc.size(); ++a)
-    for (std::size_t b = a + 1; b < sc.size(); ++b)
-      if (fm.linked(a, b)) want.emplace_back(std::uint32_t(a), std::uint32_t(b));
-  CHECK(want.size() == 24);  // ring i +- 1, i +- 2 over 12 UAVs
-  CHECK(fm.edges() == want);
-}
-
-// ---- the sparse graph form (Scenario::edges) -------------------------------------------------
+// ---- the graph as edges (Scenario::edges) ---------------------------------------------------
 
 namespace {
-
-/// The graph of matrix `a` (expected distances `d`, or none) written as edges by hand: each
-/// undirected link once, in shuffled order and orientation, or every entry a_ij > 0 when
-/// directed; per-edge expected distances when there is a matrix.
-Scenario<double> with_edges(Scenario<double> sc, const MatrixX<double>& a, bool undirected,
-                            unsigned seed, const MatrixX<double>* d = nullptr) {
-  std::mt19937 g(seed);
-  sc.edges.clear();
-  sc.undirected = undirected;
-  for (Eigen::Index i = 0; i < a.rows(); ++i)
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      if (i == j || !(a(i, j) > 0) || (undirected && j < i)) continue;
-      GraphEdge<double> e;
-      e.i = std::size_t(i);
-      e.j = std::size_t(j);
-      e.weight = a(i, j);
-      if (d) e.expected_distance = (*d)(i, j);
-      if (undirected && g() % 2) std::swap(e.i, e.j);
-      sc.edges.push_back(e);
-    }
-  std::shuffle(sc.edges.begin(), sc.edges.end(), g);
-  return sc;
-}
 
 /// Runs a scenario with its graph given as a dense matrix (converted as the loader does)
 /// and as edges: the same set-up (every controller's links, bit for bit), the same graph in the
@@ -492,12 +259,6 @@ void require_same_as_dense(const Scenario<double>& base, const MatrixX<double>& 
   CHECK(ma.velocity_consensus_time() == mb.velocity_consensus_time());
 }
 
-std::vector<std::string> issue_lines(const ConfigIssues& issues) {
-  std::vector<std::string> out;
-  for (const auto& i : issues) out.push_back(i.path + ": " + i.message);
-  return out;
-}
-
 }  // namespace
 
 TEST_CASE("a graph given as edges sets up and simulates bit-identically to the dense matrix",
@@ -527,168 +288,115 @@ TEST_CASE("a graph given as edges sets up and simulates bit-identically to the d
   }
 }
 
-TEST_CASE("validate names each problem of graph.edges", "[simulator][graph][validation]") {
-  Scenario<double> sc = crowded(5, 0, 200, Algorithm::iapf_consensus, 27);
-  const Scenario<double> ok = with_edges(sc, ring_adjacency(5), true, 3);
-  REQUIRE(validate(ok).empty());
-  const auto edge = [](std::size_t i, std::size_t j, double w) {
-    GraphEdge<double> e;
-    e.i = i;
-    e.j = j;
-    e.weight = w;
-    return e;
-  };
-  SECTION("ids, self loops, weights, expected distances, repeats") {
-    Scenario<double> bad = ok;
-    bad.edges = {edge(0, 1, 1), edge(1, 2, 1), edge(2, 3, 1), edge(3, 4, 1)};
-    bad.edges.push_back(edge(7, 2, 1));   // 4
-    bad.edges.push_back(edge(2, 2, 1));   // 5
-    bad.edges.push_back(edge(0, 4, -1));  // 6
-    bad.edges.push_back(edge(2, 1, 1));   // 7: 1-2 again, the other way round
-    bad.edges.push_back(edge(0, 2, 1));   // 8
-    bad.edges.back().expected_distance = 0.0;
-    bad.edges.push_back(edge(0, 1, 2));  // 9: 0-1 again
-    const std::vector<std::string> want = {
-        "graph.edges[4][0]: UAV index 7 does not exist (5 UAVs, 0-based indices)",
-        "graph.edges[5]: a self loop (UAV 3 to itself): the diagonal must be 0 (a_ii = 0)",
-        "graph.edges[6][2]: weights must be finite and > 0, got -1",
-        "graph.edges[8][3]: linked UAVs 1 and 3 need an expected distance d_uij > 0, got 0",
-        "graph.edges[7]: duplicate edge: UAVs 3 and 2 are already linked by graph.edges[1] "
-        "(graph.undirected: list each link once)",
-        "graph.edges[9]: duplicate edge: UAVs 1 and 2 are already linked by graph.edges[0] "
-        "(graph.undirected: list each link once)",
-    };
-    CHECK(issue_lines(validate(bad)) == want);
-    bad.undirected = false;  // directed: 2 <- 1 and 1 <- 2 are different entries
-    const std::vector<std::string> lines = issue_lines(validate(bad));
-    CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) {
-            return l.find("duplicate") != std::string::npos;
-          }) == 1);
+TEST_CASE("with the metrics off, the per-UAV clearance search equals the all-pairs statistics",
+          "[broadphase][simulator]") {
+  // A crowded world with moving obstacles and UAVs that graze them.
+  std::mt19937_64 g(12);
+  std::uniform_real_distribution<double> u(0, 250);
+  Scenario<double> sc;
+  sc.controller.repulsive.d_min = 2;
+  sc.controller.repulsive.d_max = 20;
+  sc.controller.inter_uav.d_max = 60;
+  sc.controller.velocity_damping = 0.5;
+  sc.controller.scales.length_unit = 10;
+  sc.dt = 0.05;
+  sc.duration = 1e6;
+  sc.stop.when_all_arrived = false;
+  sc.metrics.enabled = false;
+  for (int o = 0; o < 80; ++o) {
+    ObstacleTrack<double> t;
+    t.body.shape = static_cast<ObstacleShape>(o % 3);
+    t.body.radius = 3 + o % 7;
+    t.body.height = 120;
+    t.body.position = {u(g), u(g), o % 3 == 0 ? u(g) : 0.0};
+    if (o % 4 == 0) {
+      t.moving = true;
+      t.end = t.body.position + Vec3<double>(50, 30, 0);
+      t.speed = 7;
+    }
+    sc.obstacles.push_back(t);
   }
-  SECTION("no links between several UAVs") {
-    Scenario<double> neither = ok;
-    neither.edges.clear();
-    CHECK(issue_lines(validate(neither)) ==
-          std::vector<std::string>{
-              "graph.adjacency: missing: give graph.adjacency (5 x 5) or graph.edges (the links)"});
+  while (sc.uavs.size() < 120) {
+    UavSpec<double> s;
+    s.start.position = {u(g), u(g), 5 + u(g)};
+    s.target = s.start.position + Vec3<double>(100, -60, 0);
+    bool ok = true;
+    for (const auto& other : sc.uavs)
+      ok = ok && (other.start.position - s.start.position).norm() > 3;
+    for (const auto& t : sc.obstacles)
+      ok = ok && closest_surface_point(t.at(0), s.start.position).signed_distance > 3 &&
+           (t.moving || closest_surface_point(t.body, s.target).signed_distance > 3);
+    s.formation_offset = s.start.position;  // d_uij = the start distances
+    if (ok) sc.uavs.push_back(s);
   }
-  SECTION("spanning tree: undirected connectivity, directed reachability from a root") {
-    Scenario<double> cut = ok;
-    cut.edges = {edge(0, 1, 1), edge(1, 2, 1), edge(3, 4, 1)};
-    REQUIRE(validate(cut).size() == 1);
-    CHECK(validate(cut)[0].path == "graph.edges");
-    CHECK_THAT(validate(cut)[0].message, Catch::Contains("no spanning tree"));
-    cut.edges.push_back(edge(2, 3, 1));
-    CHECK(validate(cut).empty());
-    Scenario<double> directed = ok;
-    directed.undirected = false;
-    directed.edges = {edge(1, 0, 1), edge(2, 1, 1), edge(3, 2, 1), edge(4, 2, 1)};  // from UAV 1
-    CHECK(validate(directed).empty());
-    directed.edges[0] = edge(2, 0, 1);  // now neither UAV 1 nor UAV 2 receives from anyone
-    CHECK_FALSE(validate(directed).empty());
+  const std::size_t n = sc.uavs.size();
+  for (std::size_t i = 0; i + 1 < n; ++i) sc.edges.push_back({i, i + 1, 1.0, std::nullopt});
+  Simulator<double> reference(sc, {1, false});
+  Simulator<double> culled(sc, {2, true});
+  double closest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 150; ++k) {
+    const Clearance<double>& a = reference.proximity().clearance;
+    const Clearance<double>& b = culled.proximity().clearance;
+    INFO("step " << k);
+    REQUIRE(a.distance == b.distance);
+    REQUIRE(a.uav == b.uav);
+    REQUIRE(a.obstacle == b.obstacle);
+    REQUIRE(reference.proximity().separation.distance == culled.proximity().separation.distance);
+    closest = std::min(closest, a.distance);
+    reference.step();
+    culled.step();
   }
-  SECTION("offsets that give a zero expected distance are named as in the dense form") {
-    Scenario<double> dense = sc, sparse = ok;
-    dense.uavs[3].formation_offset = dense.uavs[2].formation_offset;
-    sparse.uavs[3].formation_offset = sparse.uavs[2].formation_offset;
-    CHECK(issue_lines(validate(dense)) == issue_lines(validate(sparse)));
-    CHECK_FALSE(validate(sparse).empty());
-  }
+  CHECK(closest < 20);  // the search was exercised near obstacles, not only far from them
+  CHECK(reference.statistics().min_clearance_seen().distance ==
+        culled.statistics().min_clearance_seen().distance);
+  CHECK(reference.statistics().min_clearance_seen().uav ==
+        culled.statistics().min_clearance_seen().uav);
+  CHECK(reference.statistics().min_clearance_time() == culled.statistics().min_clearance_time());
 }
 
-namespace {
+TEST_CASE("the simulator observes every step, and metrics.enabled = false turns that off",
+          "[metrics]") {
+  Scenario<double> sc;
+  sc.uavs.resize(2);
+  sc.uavs[0].start.position = {0, -10, 20};
+  sc.uavs[1].start.position = {0, 10, 20};
+  sc.uavs[0].formation_offset = {0, -10, 0};
+  sc.uavs[1].formation_offset = {0, 10, 0};
+  sc.uavs[0].target = {100, -10, 20};
+  sc.uavs[1].target = {100, 10, 20};
+  sc.edges = {{0, 1, 1.0, std::nullopt}};
+  sc.obstacles.push_back(sphere<double>({50, 0, 20}, 4));
+  sc.controller.attractive.switch_distance = 20;
+  sc.controller.repulsive.d_min = 1;
+  sc.controller.repulsive.d_max = 10;
+  sc.controller.inter_uav.d_min = 2;
+  sc.controller.inter_uav.d_max = 50;
+  sc.controller.velocity_damping = 0.5;
+  sc.dynamics.max_speed = 10;
+  sc.duration = 40;
+  sc.safety_distance = 2;
+  sc.stop.arrival_tolerance = 2;
 
-/// validate()'s geometric checks as they were, scanning every UAV against every obstacle and UAV:
-/// the reference the culled checks must equal message for message.
-std::vector<std::string> geometry_reference(const Scenario<double>& sc) {
-  std::vector<std::string> out;
-  const std::size_t n = sc.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
-      const double d =
-          closest_surface_point(sc.obstacles[o].at(0.0), sc.uavs[k].start.position).signed_distance;
-      if (d <= 0)
-        out.push_back("uavs[" + std::to_string(k) + "].position: starts inside obstacles[" +
-                      std::to_string(o) + "] (signed distance " + detail::format_value(d) + " m)");
-    }
-    for (std::size_t j = k + 1; j < n; ++j) {
-      const double d = (sc.uavs[k].start.position - sc.uavs[j].start.position).norm();
-      if (d < sc.safety_distance)
-        out.push_back("uavs[" + std::to_string(j) + "].position: starts " +
-                      detail::format_value(d) + " m from uavs[" + std::to_string(k) +
-                      "], closer than safety.uav_separation (" +
-                      detail::format_value(sc.safety_distance) + " m)");
-    }
-  }
-  const double shell = sc.controller.repulsive.d_min;
-  for (std::size_t k = 0; k < n; ++k)
-    for (std::size_t o = 0; o < sc.obstacles.size(); ++o) {
-      if (sc.obstacles[o].moving) continue;
-      const double d =
-          closest_surface_point(sc.obstacles[o].body, sc.uavs[k].target).signed_distance;
-      const std::string O = "obstacles[" + std::to_string(o) + "]";
-      if (d < 0)
-        out.push_back("uavs[" + std::to_string(k) + "].target: lies inside " + O +
-                      " (signed distance " + detail::format_value(d) +
-                      " m): the UAV cannot arrive");
-      else if (d <= shell - sc.stop.arrival_tolerance)
-        out.push_back(
-            "uavs[" + std::to_string(k) + "].target: lies " + detail::format_value(d) + " m from " +
-            O + ", inside its controller.repulsive.d_min (" + detail::format_value(shell) +
-            " m) shell by more than stop.arrival_tolerance (" +
-            detail::format_value(sc.stop.arrival_tolerance) + " m): the UAV cannot arrive");
-    }
-  return out;
-}
+  Simulator<double> sim(sc);
+  while (!sim.finished()) sim.step();
+  const FormationMetrics<double>& fm = sim.metrics();
+  CHECK(fm.observations() == sim.step_count() + 1);
+  CHECK(fm.last_time() == sim.time());
+  CHECK(fm.min_separation_seen().distance == sim.statistics().min_separation_seen().distance);
+  CHECK(fm.min_separation_time() == sim.statistics().min_separation_time());
+  CHECK(fm.min_clearance_seen().distance == sim.statistics().min_clearance_seen().distance);
+  CHECK(fm.obstacle_clearance(0).distance == fm.min_clearance_seen().distance);
+  CHECK(fm.last_obstacle_encounter().has_value());  // the sphere sits between the two paths
+  CHECK(fm.uav_uav_collisions().count == 0);
+  CHECK(fm.uav_obstacle_collisions().count == 0);
 
-}  // namespace
-
-TEST_CASE("validate's culled geometric checks report exactly what scanning every pair reports",
-          "[simulator][validation][broadphase]") {
-  std::mt19937_64 g(31);
-  std::size_t reported = 0, starts_inside = 0, too_close = 0, targets = 0;
-  for (int trial = 0; trial < 30; ++trial) {
-    Scenario<double> sc = crowded(40, 0, 200, Algorithm::iapf_consensus, 40 + unsigned(trial));
-    std::uniform_real_distribution<double> u(0, 200);
-    sc.controller.repulsive.d_min = 2 + trial % 4;  // a shell deeper than the tolerance at times
-    sc.stop.arrival_tolerance = 0.5 + 0.5 * (trial % 3);
-    sc.safety_distance = trial % 5 == 0 ? 0.0 : 4.0 + 6.0 * (trial % 3);
-    for (int o = 0; o < 60; ++o) {
-      ObstacleTrack<double> t;
-      t.body.shape = static_cast<ObstacleShape>(o % 3);
-      t.body.radius = 3 + 5 * (o % 4);
-      t.body.height = 40;
-      t.body.position = {u(g), u(g), t.body.shape == ObstacleShape::sphere ? u(g) : 0.0};
-      if (o % 5 == 0) {
-        t.moving = true;
-        t.end = t.body.position + Vec3<double>(30, 0, 0);
-        t.speed = 2;
-      }
-      // Some exactly on a start or a target, or just on the d_omin shell around a target.
-      if (o % 7 == 1) t.body.position = sc.uavs[std::size_t(o) % sc.size()].start.position;
-      if (o % 7 == 2 && t.body.shape == ObstacleShape::sphere)
-        t.body.position =
-            sc.uavs[std::size_t(o) % sc.size()].target +
-            Vec3<double>(t.body.radius + sc.controller.repulsive.d_min - sc.stop.arrival_tolerance,
-                         0, 0);
-      sc.obstacles.push_back(t);
-    }
-    // Coincident and near starts; a far outlier.
-    sc.uavs[3].start.position = sc.uavs[2].start.position;
-    sc.uavs[5].start.position = sc.uavs[4].start.position + Vec3<double>(0, 0, 3.999999);
-    sc.uavs[7].start.position = {1e7, -3e6, 2e5};
-    const std::vector<std::string> want = geometry_reference(sc);
-    const std::vector<std::string> got = issue_lines(validate(sc));
-    REQUIRE(got == want);
-    reported += want.size();
-    for (const std::string& l : want) {
-      starts_inside += l.find("starts inside") != std::string::npos;
-      too_close += l.find("closer than") != std::string::npos;
-      targets += l.find(".target:") != std::string::npos;
-    }
-  }
-  CHECK(starts_inside > 10);  // every kind of message was compared, many times
-  CHECK(too_close > 10);
-  CHECK(targets > 10);
-  CHECK(reported > 50);
+  sc.metrics.enabled = false;
+  Simulator<double> off(sc);
+  while (!off.finished()) off.step();
+  CHECK(off.metrics().observations() == 0);
+  CHECK(off.step_count() == sim.step_count());
+  CHECK(off.statistics().min_separation_seen().distance ==
+        sim.statistics().min_separation_seen().distance);
+  CHECK(off.statistics().min_clearance_seen().distance ==
+        sim.statistics().min_clearance_seen().distance);
 }

@@ -1,13 +1,8 @@
-// Every force of the paper is the negative gradient of its potential (gains held fixed, as the
-// paper differentiates): Eq. 7 of Eq. 6, Eq. 9 of Eq. 8, Eq. 13 of Eq. 12, Eq. 17 of Eq. 16,
-// Eq. 22 of Eq. 21. Checked by central differences at random points in every branch, in float
-// and double.
-//
-// Tolerance: with step h = eps^(1/3) L (L = distance from the point to the nearest branch boundary
-// or singularity), truncation and rounding errors of the central difference are both of order
-// eps^(2/3) |U| / L. The kernels' potentials are power laws in d of order at most 4 (1/d^2 times
-// 1/d^2 terms) whose third derivative is at most ~5*6*7/6 = 35 |U| / L^3 relative; with a margin
-// for the float evaluation of U itself we allow 200 eps^(2/3) (|U| / L + |F|).
+// Tests include/iapf/fields/repulsive.hpp.
+// The repulsive field, Eq. 16-20: Eq. 17 is minus the gradient of Eq. 16, the gain of Eq. 18,
+// the planning angle of Eq. 20 and its atan2; and the fast paths of the control step, the
+// per-step target terms and the batched kernels (the batch test covers inter_uav_forces of
+// fields/inter_uav.hpp too).
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -15,116 +10,12 @@
 #include <random>
 
 #include "iapf/fields/attractive.hpp"
-#include "iapf/fields/classic_apf.hpp"
 #include "iapf/fields/inter_uav.hpp"
 #include "iapf/fields/repulsive.hpp"
-#include "iapf/num_diff.hpp"
+#include "support/field_checks.hpp"
 
 using namespace iapf;
-
-namespace {
-
-template <class S>
-S gradient_tolerance(S potential, S force_norm, S scale) {
-  const S eps23 = std::pow(std::numeric_limits<S>::epsilon(), S(2) / S(3));
-  return S(200) * eps23 * (std::abs(potential) / scale + force_norm);
-}
-
-template <class S>
-Vec3<S> random_direction(std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Vec3<S> v;
-  do {
-    v = Vec3<S>(S(n(rng)), S(n(rng)), S(n(rng)));
-  } while (v.norm() < S(1e-3));
-  return v.normalized();
-}
-
-template <class S>
-S uniform(std::mt19937& rng, double lo, double hi) {
-  return S(std::uniform_real_distribution<double>(lo, hi)(rng));
-}
-
-// Checks F == -grad U at x with tolerance from the scalar type; returns false with a message.
-template <class S, class U>
-void check_gradient(U&& potential, const Vec3<S>& x, const Vec3<S>& force, S scale) {
-  const S h = central_difference_step(scale);
-  const Vec3<S> num = -numerical_gradient<S>(potential, x, h);
-  const S tol = gradient_tolerance(potential(x), force.norm(), scale);
-  INFO("x = " << x.transpose() << "  force = " << force.transpose()
-              << "  -grad U = " << num.transpose() << "  tol = " << tol);
-  CHECK((force - num).norm() <= tol);
-}
-
-}  // namespace
-
-TEMPLATE_TEST_CASE(
-    "attractive force (Eq. 13) is minus the gradient of Eq. 12 on both sides of d_uij",
-    "[fields][gradient]", float, double) {
-  using S = TestType;
-  std::mt19937 rng(12);
-  AttractiveParams<S> p;
-  p.switch_distance = S(40);
-  FieldScales<S> sc;
-  sc.force_limit = std::numeric_limits<S>::max();  // compare the uncapped field
-  int inside = 0, outside = 0;
-  for (int k = 0; k < 2000; ++k) {
-    const Vec3<S> target(uniform<S>(rng, -50, 50), uniform<S>(rng, -50, 50),
-                         uniform<S>(rng, 0, 100));
-    const S r = uniform<S>(rng, 0.5, 150);
-    const S margin = std::abs(r - p.switch_distance);
-    if (margin < S(0.5)) continue;  // stay clear of the branch switch by far more than h
-    const Vec3<S> x = target + r * random_direction<S>(rng);
-    const S alpha = attractive_gain(r, p, sc.exponent_cap);
-    const auto U = [&](const Vec3<S>& y) { return attractive_potential(y, target, alpha); };
-    const FieldForce<S> f = attractive_force(x, target, p, sc);
-    REQUIRE_FALSE(f.barrier);
-    check_gradient<S>(U, x, f.force, std::min(r, margin));
-    (r < p.switch_distance ? inside : outside)++;
-  }
-  CHECK(inside > 100);
-  CHECK(outside > 100);
-}
-
-TEST_CASE("attractive gains follow Eq. 14: 1 + e^(-1/rho) inside d_uij, 1 + e^(1/rho) outside",
-          "[fields]") {
-  AttractiveParams<double> p;
-  p.switch_distance = 40;
-  CHECK(attractive_gain(30.0, p, 30.0) == Approx(1 + std::exp(-1.0 / 10)));
-  CHECK(attractive_gain(50.0, p, 30.0) == Approx(1 + std::exp(1.0 / 10)));
-  // rho -> 0: e^{1/rho} overflows in the paper; here it is capped at e^cap, still finite.
-  CHECK(attractive_gain(40.0, p, 30.0) == Approx(1 + std::exp(30.0)));
-  CHECK(attractive_gain(40.0 - 1e-12, p, 30.0) == Approx(1 + std::exp(-30.0)));
-}
-
-TEMPLATE_TEST_CASE("classic APF forces (Eq. 7, 9) are minus the gradients of Eq. 6, 8",
-                   "[fields][gradient]", float, double) {
-  using S = TestType;
-  std::mt19937 rng(7);
-  ClassicApfParams<S> p;
-  p.attractive_gain = S(0.7);
-  p.repulsive_gain = S(3);
-  p.influence_distance = S(20);
-  FieldScales<S> sc;
-  sc.force_limit = std::numeric_limits<S>::max();  // compare the uncapped field
-  const Vec3<S> centre(S(10), S(-5), S(30));
-  const S radius = S(8);
-  for (int k = 0; k < 2000; ++k) {
-    const Vec3<S> target(uniform<S>(rng, -50, 50), uniform<S>(rng, -50, 50),
-                         uniform<S>(rng, 0, 60));
-    const S d = uniform<S>(rng, 0.3, 19.5);
-    const Vec3<S> n = random_direction<S>(rng);
-    const Vec3<S> x = centre + (radius + d) * n;
-    const FieldForce<S> fa = classic_attractive_force(x, target, p, sc);
-    check_gradient<S>([&](const Vec3<S>& y) { return classic_attractive_potential(y, target, p); },
-                      x, fa.force, std::max(S(1), (x - target).norm()));
-    const auto U = [&](const Vec3<S>& y) {
-      return classic_repulsive_potential((y - centre).norm() - radius, p);
-    };
-    const FieldForce<S> fr = classic_repulsive_force(d, n, p, sc);
-    check_gradient<S>(U, x, fr.force, std::min(d, p.influence_distance - d));
-  }
-}
+using namespace iapf_test;
 
 TEMPLATE_TEST_CASE("repulsive force (Eq. 17) is minus the gradient of Eq. 16 with beta fixed",
                    "[fields][gradient]", float, double) {
@@ -195,57 +86,6 @@ TEST_CASE("planning angle (Eq. 20) equals the law-of-cosines arccos", "[fields]"
   CHECK(planning_angle(Vec3<double>(1, 2, 3), Vec3<double>(1, 2, 3), Vec3<double>(0, 0, 0)) == 0);
 }
 
-TEMPLATE_TEST_CASE("inter-UAV force (Eq. 22) is minus the gradient of Eq. 21 in both branches",
-                   "[fields][gradient]", float, double) {
-  using S = TestType;
-  std::mt19937 rng(11);
-  FieldScales<S> sc;
-  sc.force_limit = std::numeric_limits<S>::max();  // compare the uncapped field
-  for (InterUavAttraction mode : {InterUavAttraction::literal, InterUavAttraction::deviation}) {
-    InterUavParams<S> p;
-    p.d_min = S(2);
-    p.d_max = S(100);
-    p.attraction = mode;
-    int attract = 0, repel = 0;
-    for (int k = 0; k < 2000; ++k) {
-      const S d_expected = uniform<S>(rng, 10, 60);
-      const S weight = uniform<S>(rng, 0.5, 3);
-      const S d = uniform<S>(rng, 2.5, 99.5);
-      const S margin = std::min({std::abs(d - d_expected), d - p.d_min, p.d_max - d});
-      if (margin < S(0.3)) continue;
-      const Vec3<S> xj(uniform<S>(rng, -100, 100), uniform<S>(rng, -100, 100),
-                       uniform<S>(rng, 0, 100));
-      const Vec3<S> xi = xj + d * random_direction<S>(rng);
-      const S rho = inter_uav_rho(d, d_expected);
-      const S gain = d > d_expected ? inter_uav_attraction_gain(rho, sc.exponent_cap)
-                                    : inter_uav_repulsion_gain(rho, sc.exponent_cap);
-      const auto U = [&](const Vec3<S>& y) {
-        return inter_uav_potential((y - xj).norm(), weight, d_expected, gain, p);
-      };
-      const FieldForce<S> f = inter_uav_force(xi, xj, weight, d_expected, p, sc);
-      check_gradient<S>(U, xi, f.force, margin);
-      (d > d_expected ? attract : repel)++;
-    }
-    CHECK(attract > 100);
-    CHECK(repel > 100);
-  }
-}
-
-TEST_CASE("Eq. 22 as printed does not vanish just above d_uij, the deviation form does",
-          "[fields]") {
-  InterUavParams<double> p;
-  p.d_min = 2;
-  p.d_max = 100;
-  FieldScales<double> sc;
-  const Vec3<double> xj(0, 0, 0), xi(40.001, 0, 0);
-  p.attraction = InterUavAttraction::literal;
-  // -a alpha (x_i - x_j) with alpha ~ 2: about 2 * 2 * 40 = 160 towards j.
-  CHECK(inter_uav_force(xi, xj, 2.0, 40.0, p, sc).force.x() ==
-        Approx(-2 * (1 + std::exp(0.001)) * 40.001));
-  p.attraction = InterUavAttraction::deviation;
-  CHECK(std::abs(inter_uav_force(xi, xj, 2.0, 40.0, p, sc).force.x()) < 0.01);
-}
-
 TEST_CASE("inside d_omin the repulsive potential is +infinity and the kernel reports a barrier",
           "[fields]") {
   RepulsiveParams<double> p;
@@ -259,26 +99,6 @@ TEST_CASE("inside d_omin the repulsive potential is +infinity and the kernel rep
     CHECK(f.force.isApprox(o.normal));
     CHECK(std::isinf(repulsive_potential(d, 100.0, 1.0, p)));
   }
-}
-
-TEST_CASE("below d_umin the inter-UAV field is zero as printed, or a barrier if chosen",
-          "[fields]") {
-  InterUavParams<double> p;
-  p.d_min = 5;
-  FieldScales<double> sc;
-  const Vec3<double> xi(1, 0, 0), xj(0, 0, 0);
-  auto f = inter_uav_force(xi, xj, 2.0, 40.0, p, sc);
-  CHECK_FALSE(f.barrier);
-  CHECK(f.force.isZero());
-  p.inner_region = InnerRegion::barrier;
-  f = inter_uav_force(xi, xj, 2.0, 40.0, p, sc);
-  CHECK(f.barrier);
-  CHECK(f.force.isApprox(Vec3<double>(1, 0, 0)));
-  // Coincident UAVs: a fixed direction, never NaN.
-  f = inter_uav_force(xj, xj, 2.0, 40.0, p, sc);
-  CHECK(f.barrier);
-  CHECK(f.force.allFinite());
-  CHECK(f.force.norm() == Approx(1.0));
 }
 
 // --- Fast paths of the control step (issue 4): each must agree with the plain kernel. ---
@@ -458,27 +278,6 @@ TEMPLATE_TEST_CASE("batched repulsive and inter-UAV kernels equal the per-term k
             tol * (S(1) + expected_uav.finite.norm()));
       CHECK((got_uav.barrier - expected_uav.barrier).norm() <=
             tol * (S(1) + expected_uav.barrier.norm()));
-    }
-  }
-}
-
-TEMPLATE_TEST_CASE("saturate_fast returns what saturate returns", "[fields]", float, double) {
-  using S = TestType;
-  std::mt19937 rng(31);
-  const S inf = std::numeric_limits<S>::infinity();
-  const S big = std::numeric_limits<S>::max();
-  for (S limit : {S(1e-3), S(1), S(1e6), big, inf}) {
-    const S scale = limit < big / S(4) ? limit : S(1e30);
-    for (int k = 0; k < 2000; ++k) {
-      const Vec3<S> v = uniform<S>(rng, 0, 2) * scale * random_direction<S>(rng);
-      const Vec3<S> a = detail::saturate(v, limit), b = detail::saturate_fast(v, limit);
-      CHECK((a - b).norm() <= S(4) * std::numeric_limits<S>::epsilon() * a.norm());
-    }
-    const S nan = std::numeric_limits<S>::quiet_NaN();
-    for (const Vec3<S>& v :
-         {Vec3<S>(inf, 0, 0), Vec3<S>(nan, 1, 2), Vec3<S>(big, big, -big), Vec3<S>(0, 0, 0)}) {
-      const Vec3<S> a = detail::saturate(v, limit), b = detail::saturate_fast(v, limit);
-      CHECK(a == b);
     }
   }
 }
