@@ -12,6 +12,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <array>
+#include <iapf/fcl/distance.hpp>
 #include <iapf/obstacles.hpp>
 #include <memory>
 #include <string>
