@@ -9,26 +9,27 @@ iapf_sim) and writes --out (default RUN_DIR/replay.html): plotly.js and every nu
 the file, so it opens offline, from a file:// URL, and needs nothing else.
 
 What it shows (docs/replay.md):
-  3D view (equal scale on all axes)  obstacles as meshes to scale: spheres, vertical cylinders
-                        standing on their base, hemispheres as domes on the ground; moving ones
-                        move and their path is dashed. Each UAV's whole path (faint), its last
-                        --tail seconds (bright), its position, start (o), target (diamond, from
-                        the scenario or trilaterated from dist_to_target), the communication
-                        links at the current time (black lines; pairs.csv's linked rows, else
-                        the graph of --scenario), and stagnation points (x)
-  right                 formation error, minimum separation and minimum clearance against t
-                        (metrics.csv), a cursor at the current time and its values in the titles
-  bottom                timeline of summary.json's events (obstacle encounters and closest
-                        approaches, formation recovery, velocity consensus, arrivals,
-                        stagnation, collisions, minimum separation / clearance), the time
-                        slider, play buttons at 1x-50x simulated seconds per second, and pause
+  3D view   equal scale on all axes. Obstacles as meshes to scale: spheres, vertical cylinders
+            standing on their base, hemispheres as domes on the ground; moving ones move, their
+            path dashed. Each UAV's whole path (faint), its last --tail seconds (bright), its
+            position, start (o) and target (diamond: from --scenario, else trilaterated from
+            dist_to_target); the communication links at the current time (black lines, from
+            pairs.csv's linked rows, else from the graph of --scenario); stagnation points (x)
+  right     formation error, minimum separation and minimum clearance against t (metrics.csv),
+            a cursor at the current time and the current values in the titles
+  bottom    timeline of summary.json's events (obstacle encounters and closest approaches,
+            formation recovery, velocity consensus, arrivals, stagnation, collisions, minimum
+            separation / clearance), the time slider, play at 1x-50x (simulated s per s), pause
 
-Size: plotly.js is ~4.8 MB; the run adds about (frames x (UAVs x tail points + links + moving
-obstacle vertices)) numbers, stored as base64 float32. The animation has at most --max-frames
-frames (default 200) at recorded times evenly spread over the run (first and last included);
-the faint whole paths have at most --trail-points points per UAV (default 400), the bright
-tails at most --tail-points (default 20) over the last --tail seconds (default 15). The slider
-and the timeline move between frames only; hover and the metric curves use every recorded row.
+Size and decimation: plotly.js is ~4.8 MB. The animation has at most --max-frames frames
+(default 200) at recorded times spread evenly over the run, the first and last included; a frame
+holds only what moves: each UAV's bright tail (at most --tail-points, default 20, over the last
+--tail s, default 15) and position, the links, the moving obstacles' meshes, the cursors. The
+faint whole paths have at most --trail-points points per UAV (default 400). A point costs 16
+bytes (base64 float32): a frame is ~16 B x (UAVs x (tail points + 2) + 3 x links + moving
+obstacle vertices) + ~1.5 kB. Measured: the diamond 6.1 MB (166 frames), 25 UAVs for 300 s
+9.5 MB (200 frames). The slider and the play buttons step through the frames; hover and the
+metric curves use every recorded row.
 
 URL parameters (after '#'): #t=SECONDS shows the frame nearest that time, #frame=K the K-th
 frame (0-based). The <body> element's data-replay-frame and data-replay-time attributes tell
@@ -203,6 +204,34 @@ def scenario_graph(path):
             a, b = int(e[0]), int(e[1])
             links.add((min(a, b), max(a, b)))
     return links, targets
+
+
+def place_labels(events, t0, t1, width_px=1250.0, char_px=6.0, gap_px=9.0):
+    """Text and side ("middle right" / "middle left") of each event's label on the timeline, so
+    that labels on one row neither overlap each other nor the markers: right of the marker if
+    there is room, else left, else no label (the hover still tells); placed by priority, then
+    time. Widths are estimated from the character count on a timeline of ~width_px pixels."""
+    per_px = (t1 - t0) / width_px if t1 > t0 else 1.0
+    taken = {}   # row -> [(a, b)] intervals in seconds
+    for t, row, *_ in events:
+        taken.setdefault(row, []).append((t - gap_px * per_px, t + gap_px * per_px))
+    texts, sides = [""] * len(events), ["middle right"] * len(events)
+    for n in sorted(range(len(events)), key=lambda n: (events[n][6], events[n][0])):
+        t, row, _, _, label, _, _ = events[n]
+        side = "middle right"
+        if label:
+            w = (len(label) * char_px + gap_px) * per_px
+            for cand, a, b in (("middle right", t + gap_px * per_px, t + gap_px * per_px + w),
+                               ("middle left", t - gap_px * per_px - w, t - gap_px * per_px)):
+                if a >= t0 - 0.02 * (t1 - t0) and b <= t1 + 0.02 * (t1 - t0) and not any(
+                        a < y and x < b for x, y in taken[row]):
+                    side = cand
+                    taken[row].append((a, b))
+                    break
+            else:
+                label = ""
+        texts[n], sides[n] = label, side
+    return texts, sides
 
 
 def frame_indices(n, max_frames):
@@ -394,7 +423,8 @@ class Replay:
         if stag:
             Q = np.array([u["stagnation_position"] for u in stag], dtype=float)
             add(go.Scatter3d(x=f32(Q[:, 0]), y=f32(Q[:, 1]), z=f32(Q[:, 2]), mode="markers",
-                             marker=dict(size=7, color=EVENT_COLOURS["stagnation"], symbol="x"),
+                             marker=dict(size=8, color=EVENT_COLOURS["stagnation"],
+                                         symbol="cross"),
                              name="stagnated (trapped)",
                              text=[f"UAV {u['id']} stagnated from t = "
                                    f"{u['stagnation_time']:.1f} s" for u in stag],
@@ -521,11 +551,11 @@ class Replay:
                                          showlegend=False, name=name,
                                          hovertemplate=f"{name}<extra></extra>"))
 
-        events = []  # (t, row, symbol, colour, label shown, hover)
+        events = []  # (t, row, symbol, colour, label shown, hover, label priority: 0 first)
 
-        def ev(t, row, sym, col, label, hover):
+        def ev(t, row, sym, col, label, hover, prio=1):
             if isinstance(t, (int, float)) and math.isfinite(t):
-                events.append((float(t), row, sym, col, label, hover))
+                events.append((float(t), row, sym, col, label, hover, prio))
 
         clr = m["min_clearance"].astype(float)
         band(intervals(np.isfinite(clr) & (clr <= self.enc)), 0, "rgba(177,89,40,0.25)",
@@ -550,20 +580,21 @@ class Replay:
             after = finite_or_none(fr.get("after_encounter"))
             ev(fr["time"], 1, "star", EVENT_COLOURS["formation"], "formation recovered",
                f"formation recovered, t = {fmt_t(fr['time'])}"
-               + (f", {after:.1f} s after the last encounter" if after is not None else ""))
+               + (f", {after:.1f} s after the last encounter" if after is not None else ""), 0)
         ev(s.get("velocity_consensus_time"), 1, "diamond", EVENT_COLOURS["consensus"],
            "velocity consensus",
-           f"velocity consensus from t = {fmt_t(s.get('velocity_consensus_time') or 0)}")
+           f"velocity consensus from t = {fmt_t(s.get('velocity_consensus_time') or 0)}", 2)
 
-        arrivals = {}
+        arrivals, stagnated = {}, {}
         for u in s.get("uavs") or []:
             if finite_or_none(u.get("arrival_time")) is not None:
                 arrivals.setdefault(round(float(u["arrival_time"]), 6), []).append(u.get("id"))
-            if u.get("stagnated"):
-                ev(u.get("stagnation_time"), 2, "x", EVENT_COLOURS["stagnation"],
-                   f"UAV {u.get('id')} trapped",
-                   f"UAV {u.get('id')} stagnated (local minimum) from t = "
-                   f"{fmt_t(u.get('stagnation_time') or 0)}")
+            if u.get("stagnated") and finite_or_none(u.get("stagnation_time")) is not None:
+                stagnated.setdefault(round(float(u["stagnation_time"]), 6), []).append(u.get("id"))
+        for t, ids in sorted(stagnated.items()):
+            names = ", ".join(str(i) for i in ids)
+            ev(t, 2, "x", EVENT_COLOURS["stagnation"], f"UAV {names} trapped",
+               f"UAV {names} stagnated (local minimum) from t = {fmt_t(t)}", 0)
         n_arrived = sum(len(ids) for ids in arrivals.values())
         n_uavs = len(s.get("uavs") or [])
         for n, (t, ids) in enumerate(sorted(arrivals.items())):
@@ -582,7 +613,7 @@ class Replay:
             if c.get("count"):
                 ev(c.get("first_time"), 3, "x", EVENT_COLOURS["collision"], f"{what} collision",
                    f"{c['count']} {what} collision episode(s), first at "
-                   f"t = {fmt_t(c.get('first_time') or 0)}")
+                   f"t = {fmt_t(c.get('first_time') or 0)}", 0)
         ms = s.get("min_separation") or {}
         if finite_or_none(ms.get("distance")) is not None:
             ev(ms.get("time"), 3, "triangle-up", EVENT_COLOURS["closest"], "",
@@ -594,12 +625,13 @@ class Replay:
                f"min clearance {mc['distance']:.2f} m, UAV {mc.get('uav')} to obstacle "
                f"{mc.get('obstacle')} ({mc.get('type')}), t = {fmt_t(mc.get('time') or 0)}")
 
-        t_right = mt[0] + 0.65 * (mt[-1] - mt[0]) if len(mt) else 0.0  # labels to the left
+        events.sort(key=lambda e: (e[1], e[0]))
+        texts, sides = place_labels(events, float(mt[0]) if len(mt) else 0.0,
+                                    float(mt[-1]) if len(mt) else 1.0)
         if events:
             traces.append(go.Scatter(
                 x=[e[0] for e in events], y=[e[1] for e in events], xaxis="x5", yaxis="y5",
-                mode="markers+text", text=[e[4] for e in events],
-                textposition=["middle left" if e[0] > t_right else "middle right" for e in events],
+                mode="markers+text", text=texts, textposition=sides,
                 textfont=dict(size=10, color=[e[3] for e in events]),
                 marker=dict(symbol=[e[2] for e in events], color=[e[3] for e in events], size=10,
                             line=dict(color=[e[3] for e in events], width=2)),

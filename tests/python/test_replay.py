@@ -12,8 +12,8 @@ moving obstacle must have moved between them. The DOM after #t=60 must say that 
 nearest 60 s is shown. The same checks must reject the screenshots of an empty HTML page and of
 two truncated copies of the replay (cut in plotly.js, cut in the figure's data): a blank page
 fails them. Also: the HTML loads nothing from the network (no src/href to http(s) outside the
-inline scripts), stays under 8 MB, and a run written with --pairs none gets its links from
---scenario.
+inline scripts), stays under 8 MB (and under 12 MB for tests/python/replay_swarm25.yaml, 25 UAVs
+for 300 s), and a run written with --pairs none gets its links from --scenario.
 
 The browser comes from scripts/install-browser.sh (apt-get install chromium, idempotent); the
 test exits 77 (skip) when it cannot be installed, or when .venv/ lacks plotly or matplotlib.
@@ -34,6 +34,8 @@ SCENARIO = os.path.join(ROOT, "scenarios", "diamond.yaml")
 INSTALL_BROWSER = os.path.join(ROOT, "scripts", "install-browser.sh")
 WINDOW = (1400, 1000)
 MAX_BYTES = 8_000_000
+SWARM = os.path.join(ROOT, "tests", "python", "replay_swarm25.yaml")
+MAX_SWARM_BYTES = 12_000_000
 
 # tools/replay.py's colours (UAVs 1-4, static obstacles, moving obstacles)
 UAV_RGB = [(0x1f, 0x77, 0xb4), (0xff, 0x7f, 0x0e), (0x2c, 0xa0, 0x2c), (0xd6, 0x27, 0x28)]
@@ -258,6 +260,16 @@ def main():
     c.check(p.returncode == 0 and "links from the graph of diamond.yaml" in p.stdout,
             f"--pairs none + --scenario: links from the scenario: {p.stdout.strip()} "
             f"{p.stderr.strip()}")
+    # The large case of docs/replay.md: 25 UAVs for 300 s stay a reasonable file.
+    swarm = os.path.join(out, "swarm25")
+    p = subprocess.run([sim, SWARM, "--out", swarm, "--quiet"], capture_output=True, text=True)
+    if c.check(p.returncode == 0, f"iapf_sim {SWARM}: exit {p.returncode}"):
+        p = subprocess.run([sys.executable, REPLAY, swarm], capture_output=True, text=True)
+        path = os.path.join(swarm, "replay.html")
+        size = os.path.getsize(path) if os.path.isfile(path) else 0
+        print(p.stdout.strip())
+        c.check(p.returncode == 0 and "200 frames of 601" in p.stdout and size < MAX_SWARM_BYTES,
+                f"25 UAVs x 300 s: 200 of 601 rows as frames, {size} bytes < {MAX_SWARM_BYTES}")
     p = subprocess.run([sys.executable, REPLAY, os.path.join(out, "no_such_run")],
                        capture_output=True, text=True)
     c.check(p.returncode == 2 and "no_such_run" in p.stderr,
