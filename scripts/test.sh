@@ -22,6 +22,9 @@ fi
 
 bash scripts/install-deps.sh
 
+# Every core for ctest too (the suite passes with -j$(nproc)); CTEST_PARALLEL_LEVEL overrides.
+export CTEST_PARALLEL_LEVEL="${CTEST_PARALLEL_LEVEL:-$(nproc)}"
+
 # shellcheck disable=SC2206  # word splitting of IAPF_CMAKE_ARGS is intended
 extra=(${IAPF_CMAKE_ARGS:-})
 if [[ "$sanitize" == 1 ]]; then
