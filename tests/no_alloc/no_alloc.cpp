@@ -148,9 +148,11 @@ int main() {
   ok &= check<double>("diamond, double, closed form, centre line", diamond<double>(),
                       iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::centre_line,
                       iapf::Algorithm::iapf_consensus);
-  ok &= check<double>("diamond, all pairs, 2 threads", diamond<double>(),
+  // All pairs (no broadphase). One thread: with 4 UAVs the pool would stay idle anyway (it runs
+  // only with >= 2 chunks of 64 UAVs); the threaded proofs are the 300-UAV swarms below.
+  ok &= check<double>("diamond, all pairs", diamond<double>(),
                       iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
-                      iapf::Algorithm::iapf_consensus, {2, false});
+                      iapf::Algorithm::iapf_consensus, {1, false});
   // 300 UAVs: 5 parallel work items per pass, so the thread pool really dispatches. 400 steps
   // (20 s) take the swarm into the obstacle field and keep the run short under ASan.
   constexpr int kSwarmSteps = 400;
@@ -158,7 +160,7 @@ int main() {
     ok &= check<double>("swarm of 300, double, closed form", swarm<double>(),
                         iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
                         iapf::Algorithm::iapf_consensus, {threads, true}, kSwarmSteps);
-  ok &= check<float>("swarm of 300, float, closed form", swarm<float>(),
+  ok &= check<float>("swarm of 300, float, closed form, 2 threads", swarm<float>(),
                      iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
                      iapf::Algorithm::iapf_consensus, {2, true}, kSwarmSteps);
   // The counter itself must see allocations, or the check above proves nothing.
