@@ -25,3 +25,7 @@ set_tests_properties(arm.cortex_m7 PROPERTIES
   ENVIRONMENT "IAPF_M7_BUILD_DIR=${PROJECT_BINARY_DIR}/arm/cortex-m7" TIMEOUT 900)
 set_tests_properties(arm.aarch64 arm.cortex_m7 PROPERTIES
   LABELS arm SKIP_RETURN_CODE 77 RESOURCE_LOCK iapf_apt)  # both may run apt-get
+# Start the long ones first (ctest -j runs higher COST first when it has no timing history): the
+# aarch64 build and qemu run is ~5 min of one core, which the rest of the suite overlaps.
+set_tests_properties(arm.aarch64 PROPERTIES COST 10000)
+set_tests_properties(arm.cortex_m7 PROPERTIES COST 5000)

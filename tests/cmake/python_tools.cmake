@@ -65,6 +65,6 @@ add_test(NAME python.replay
   COMMAND "${Python3_EXECUTABLE}" "${_iapf_py_dir}/test_replay.py"
           $<TARGET_FILE:iapf_sim> "${_iapf_py_out}/replay")
 set_tests_properties(python.replay PROPERTIES
-  LABELS python TIMEOUT 900 SKIP_RETURN_CODE 77
+  LABELS python TIMEOUT 900 SKIP_RETURN_CODE 77 COST 2000
   FIXTURES_REQUIRED iapf_python_venv
   RESOURCE_LOCK iapf_browser)
