@@ -434,26 +434,16 @@ TEMPLATE_TEST_CASE("closest_surface_point at degenerate points gives the documen
 TEMPLATE_TEST_CASE("queries stay finite with a unit normal for huge and extreme coordinates",
                    "[obstacles][closest]", float, double) {
   using S = TestType;
-  const S big = std::numeric_limits<S>::max();
+  check_extreme_points<S>(
+      [](const Obstacle<S>& o, const Vec3<S>& p) { return iapf::closest_surface_point(o, p); });
+  check_extreme_points<S>(
+      [](const Obstacle<S>& o, const Vec3<S>& p) { return iapf::centre_line_surface_point(o, p); });
   for (ObstacleShape shape : kShapes) {
     Obstacle<S> o;
     o.shape = shape;
     o.position = Vec3<S>(100, 200, 0);
     o.radius = S(20);
     o.height = S(50);
-    for (const Vec3<S>& p :
-         {Vec3<S>(big, big, big), Vec3<S>(-big, S(0), big / 2), Vec3<S>(S(1e18), S(-3e18), S(2e18)),
-          Vec3<S>(S(0), S(0), -big), Vec3<S>(S(1e30), S(1), S(1))}) {
-      INFO(describe(o, p));
-      for (const SurfacePoint<S>& sp :
-           {iapf::closest_surface_point(o, p), iapf::centre_line_surface_point(o, p)}) {
-        CHECK(all_finite(sp));
-        CHECK(std::fabs(sp.normal.norm() - S(1)) <= 4 * eps<S>());
-        CHECK(sp.signed_distance > S(0));
-        // The point is on the obstacle, not out at p.
-        CHECK(std::fabs(ref_sd(o, wide(sp.point))) <= 16 * L(eps<S>()) * 200);
-      }
-    }
     // An obstacle larger than far_length: the far field rescales by a power of two, which is
     // exact, so the answer still matches the reference.
     Obstacle<S> huge = o;

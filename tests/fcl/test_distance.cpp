@@ -56,25 +56,8 @@ TEMPLATE_TEST_CASE(
 TEMPLATE_TEST_CASE("closest_surface_point_fcl stays finite for huge and extreme coordinates",
                    "[fcl]", float, double) {
   using S = TestType;
-  const S big = std::numeric_limits<S>::max();
-  for (ObstacleShape shape : {ObstacleShape::sphere, ObstacleShape::cylinder,
-                              ObstacleShape::hemisphere}) {
-    Obstacle<S> o;
-    o.shape = shape;
-    o.position = Vec3<S>(100, 200, 0);
-    o.radius = S(20);
-    o.height = S(50);
-    for (const Vec3<S>& p :
-         {Vec3<S>(big, big, big), Vec3<S>(-big, S(0), big / 2), Vec3<S>(S(1e18), S(-3e18), S(2e18)),
-          Vec3<S>(S(0), S(0), -big), Vec3<S>(S(1e30), S(1), S(1))}) {
-      INFO(describe(o, p));
-      const SurfacePoint<S> sp = iapf::closest_surface_point_fcl(o, p);
-      CHECK(all_finite(sp));
-      CHECK(std::fabs(sp.normal.norm() - S(1)) <= 4 * eps<S>());
-      CHECK(sp.signed_distance > S(0));
-      CHECK(std::fabs(ref_sd(o, wide(sp.point))) <= 16 * L(eps<S>()) * 200);
-    }
-  }
+  check_extreme_points<S>(
+      [](const Obstacle<S>& o, const Vec3<S>& p) { return iapf::closest_surface_point_fcl(o, p); });
 }
 
 TEST_CASE("the FCL query and the distance policies are noexcept", "[fcl]") {

@@ -324,4 +324,29 @@ inline bool all_finite(const SurfacePoint<S>& s) {
          std::isfinite(s.signed_distance);
 }
 
+/// The obstacle of the extreme-coordinate tests (a shape of Table 1's size at (100, 200, 0)), and
+/// the far query points: every query(o, p) must stay finite with a unit normal, outside, and
+/// return a point on the obstacle, not out at p.
+template <class S, class Query>
+void check_extreme_points(Query&& query) {
+  const S big = std::numeric_limits<S>::max();
+  for (ObstacleShape shape : kShapes) {
+    Obstacle<S> o;
+    o.shape = shape;
+    o.position = Vec3<S>(100, 200, 0);
+    o.radius = S(20);
+    o.height = S(50);
+    for (const Vec3<S>& p :
+         {Vec3<S>(big, big, big), Vec3<S>(-big, S(0), big / 2), Vec3<S>(S(1e18), S(-3e18), S(2e18)),
+          Vec3<S>(S(0), S(0), -big), Vec3<S>(S(1e30), S(1), S(1))}) {
+      INFO(describe(o, p));
+      const SurfacePoint<S> sp = query(o, p);
+      CHECK(all_finite(sp));
+      CHECK(std::fabs(sp.normal.norm() - S(1)) <= 4 * eps<S>());
+      CHECK(sp.signed_distance > S(0));
+      CHECK(std::fabs(ref_sd(o, wide(sp.point))) <= 16 * L(eps<S>()) * 200);
+    }
+  }
+}
+
 }  // namespace iapf_test
