@@ -146,6 +146,30 @@ iapf_cli_test(cli.check_trapped run $<TARGET_FILE:iapf_sim> "${_cli_one}"
               --stdout "UAV 1 trapped from t = 0 s (no 1 m of progress for 2 s)"
               -- --set dynamics.max_speed=0.01 --set "uavs[0].velocity=[0,0,0]"
                  --set metrics.trapped_window=2 --duration 5 --check)
+# Contacts between two samples (issue 13, item 2): A1 carries UAV 1 through a 1 m sphere in one
+# 1 s step, and two UAVs pass through each other between samples 5 m and 15 m apart. Both samples
+# are clear, so the sampled statistics say "none"; the swept segments fail --check.
+iapf_cli_test(cli.check_tunnel_obstacle run $<TARGET_FILE:iapf_sim>
+              "${_cli_dir}/scenarios/tunnel_obstacle.yaml" "${_cli_out}/check_tunnel_obstacle"
+              --rc 3 --uavs 2 --interval 1 --static 1
+              --json "collisions.between_steps.uav_obstacle.count=1"
+              --json "collisions.between_steps.uav_obstacle.first_time=~10.5"
+              --json "collisions.between_steps.uav_obstacle.deepest.distance=~-1"
+              --json "collisions.between_steps.uav_obstacle.deepest.uav=1"
+              --json "collisions.between_steps.uav_obstacle.deepest.obstacle=0"
+              --json "collisions.between_steps.uav_uav.count=0"
+              --json "min_clearance.distance=~4" --json "check.passed=false"
+              --stdout "1 UAV-obstacle contact between steps, first at t = 10.5 s (deepest -1 m, UAV 1 through obstacles[0])"
+              -- --check)
+iapf_cli_test(cli.check_tunnel_pair run $<TARGET_FILE:iapf_sim>
+              "${_cli_dir}/scenarios/tunnel_pair.yaml" "${_cli_out}/check_tunnel_pair"
+              --rc 3 --uavs 2 --interval 1
+              --json "collisions.between_steps.uav_uav.count=1"
+              --json "collisions.between_steps.uav_uav.first_time=~10.25"
+              --json "collisions.between_steps.uav_uav.deepest.other_uav=2"
+              --json "min_separation.distance=~5" --json "collisions.uav_uav.count=0"
+              --stdout "1 UAV-UAV contact between steps, first at t = 10.25 s (closest 0 m, UAV 1 and UAV 2)"
+              -- --check)
 # The robust algorithm (ours) on the paper's two scenarios: --check passes (arrival, separation,
 # clearance at every step, not trapped), |u| within 2 g.
 foreach(_scenario diamond diamond_crossing)

@@ -41,6 +41,12 @@ struct Box3 {
     const Vec3<S> e = (lo - p).cwiseMax(S(0)) + (p - hi).cwiseMax(S(0));
     return e.squaredNorm();
   }
+  /// Squared Euclidean distance between the two boxes (0 when they overlap): a lower bound of the
+  /// distance between anything they bound.
+  S squared_distance(const Box3& b) const noexcept {
+    const Vec3<S> e = (lo - b.hi).cwiseMax(S(0)) + (b.lo - hi).cwiseMax(S(0));
+    return e.squaredNorm();
+  }
   /// Largest |coordinate| of the box: the scale of its rounding errors.
   S magnitude() const noexcept { return lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff(); }
 };

@@ -72,8 +72,10 @@ Options:
                          starts, to exceed SIZE bytes: a number with an optional K, M, G or
                          T suffix (powers of 1024), 0 = no limit (default 10G)
   --check                exit with status 3 unless every UAV arrived, the minimum separation is
-                         at least safety.uav_separation, no UAV touched an obstacle, no UAV
-                         was trapped (metrics.trapped_window) and every value stayed finite
+                         at least safety.uav_separation, no UAV touched an obstacle (at a step
+                         or between two: each step's swept segment is checked), no UAV was
+                         trapped (metrics.trapped_window) or frozen, and every value stayed
+                         finite
   --quiet                no progress line
   --progress             show the progress line even when stderr is not a terminal
   -h, --help             show this help and exit

@@ -106,7 +106,28 @@ std::vector<std::string> check_failures(const Simulator<double>& sim) {
   const Clearance<double>& cl = st.min_clearance_seen();
   if (!sc.obstacles.empty() && !(cl.distance > 0))
     out.push_back("min obstacle clearance " + fmt("%.6g", cl.distance) + " m <= 0 (collision)");
+  const RunStatistics<double>::BetweenSteps& bu = st.uav_uav_between();
+  if (bu.count > 0)
+    out.push_back(std::to_string(bu.count) + " UAV-UAV contact" + (bu.count == 1 ? "" : "s") +
+                  " between steps, first at t = " + fmt("%.6g", *bu.first_time) +
+                  " s (closest " + fmt("%.6g", bu.deepest.distance) + " m, UAV " +
+                  std::to_string(bu.deepest.uav + 1) + " and UAV " +
+                  std::to_string(bu.deepest.other + 1) + ")");
+  const RunStatistics<double>::BetweenSteps& bo = st.uav_obstacle_between();
+  if (bo.count > 0)
+    out.push_back(std::to_string(bo.count) + " UAV-obstacle contact" +
+                  (bo.count == 1 ? "" : "s") + " between steps, first at t = " +
+                  fmt("%.6g", *bo.first_time) + " s (deepest " +
+                  fmt("%.6g", bo.deepest.distance) + " m, UAV " +
+                  std::to_string(bo.deepest.uav + 1) + " through obstacles[" +
+                  std::to_string(bo.deepest.other) + "])");
   if (!st.all_finite_seen()) out.push_back("non-finite state (NaN/Inf)");
+  for (std::size_t k = 0; k < sc.size(); ++k)
+    if (st.frozen(k).frozen())
+      out.push_back("UAV " + std::to_string(k + 1) + " frozen from t = " +
+                    fmt("%.6g", *st.frozen(k).first_time) +
+                    " s (its position did not change while it flew: the step v dt is below the "
+                    "rounding of its coordinates)");
   for (std::size_t k = 0; k < sc.size(); ++k)
     if (st.trap(k).trapped())
       out.push_back("UAV " + std::to_string(k + 1) + " trapped from t = " +
@@ -187,6 +208,24 @@ void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport
                  cl.distance, cl.uav, o, to_string(sc.obstacles[o].body.shape),
                  st.min_clearance_time(), cl.distance > 0 ? "ok" : "COLLISION");
   }
+  const auto contacts = [](const RunStatistics<double>::BetweenSteps& b, const char* other,
+                           bool other_is_uav) -> std::string {
+    if (b.count == 0) return "none";
+    return std::to_string(b.count) + (b.count == 1 ? " contact" : " contacts") +
+           ", first at t = " + fmt("%.6g", *b.first_time) + " s, closest " +
+           fmt("%.6g", b.deepest.distance) + " m (UAV " + std::to_string(b.deepest.uav + 1) +
+           ", " + other + std::to_string(other_is_uav ? b.deepest.other + 1 : b.deepest.other) +
+           (other_is_uav ? "" : "]") + ")";
+  };
+  std::fprintf(out, "between steps   UAV-UAV: %s; UAV-obstacle: %s (swept segments)\n",
+               contacts(st.uav_uav_between(), "UAV ", true).c_str(),
+               contacts(st.uav_obstacle_between(), "obstacles[", false).c_str());
+  std::size_t frozen = 0;
+  for (std::size_t k = 0; k < sc.size(); ++k) frozen += st.frozen(k).frozen() ? 1 : 0;
+  if (frozen > 0)
+    std::fprintf(out, "frozen          %zu UAV%s whose position stopped changing while flying "
+                      "(coordinates too large for dt: FOUND)\n",
+                 frozen, frozen == 1 ? "" : "s");
   if (metrics)
     print_metrics(out, sim);
   else

@@ -19,6 +19,24 @@ void episodes(JsonWriter& j, const char* name, const EpisodeCount<double>* e) {
   j.end_object();
 }
 
+/// Contacts between samples (RunStatistics::BetweenSteps): count, first time, the deepest.
+void between(JsonWriter& j, const char* name, const char* other,
+             const RunStatistics<double>::BetweenSteps& b, bool other_is_uav) {
+  j.key(name).begin_object();
+  j.key("count").value(b.count).key("first_time").value(b.first_time);
+  j.key("deepest");
+  if (b.count > 0) {
+    j.begin_object();
+    j.key("uav").value(std::size_t{b.deepest.uav} + 1);
+    j.key(other).value(std::size_t{b.deepest.other} + (other_is_uav ? 1 : 0));
+    j.key("distance").value(b.deepest.distance).key("time").value(b.deepest.time);
+    j.end_object();
+  } else {
+    j.null();
+  }
+  j.end_object();
+}
+
 }  // namespace
 
 std::string summary_json(const Simulator<double>& sim, const std::string& scenario_file) {
@@ -97,6 +115,8 @@ std::string summary_json(const Simulator<double>& sim, const std::string& scenar
     j.key("peak_acceleration").value(cr.peak);
     j.key("peak_acceleration_time").value(cr.peak_time);
     j.key("time_at_acceleration_limit").value(cr.time_at_limit);
+    const RunStatistics<double>::FrozenRecord fr = st.frozen(k);
+    j.key("frozen_steps").value(fr.steps).key("frozen_time").value(fr.first_time);
     j.end_object();
   }
   j.end_array();
@@ -121,7 +141,13 @@ std::string summary_json(const Simulator<double>& sim, const std::string& scenar
   j.key("collisions").begin_object();
   episodes(j, "uav_uav", on ? &fm.uav_uav_collisions() : nullptr);
   episodes(j, "uav_obstacle", on ? &fm.uav_obstacle_collisions() : nullptr);
+  // Always checked (metrics on or off): each step's swept segments, contacts the samples missed.
+  j.key("between_steps").begin_object();
+  between(j, "uav_uav", "other_uav", st.uav_uav_between(), true);
+  between(j, "uav_obstacle", "obstacle", st.uav_obstacle_between(), false);
   j.end_object();
+  j.end_object();
+  j.key("frozen").value(st.any_frozen());
 
   const Separation<double>& sep = st.min_separation_seen();
   j.key("min_separation").begin_object();

@@ -68,7 +68,7 @@ PAIRS_HEADER = ("t,uav_a,uav_b,linked,distance,expected_distance,height_differen
                 "expected_height_difference,formation_error,velocity_error")
 SUMMARY_KEYS = ["scenario", "file", "algorithm", "algorithm_name", "dt", "duration",
                 "simulated_time", "steps", "stopped_because", "thresholds", "uavs", "control",
-                "trapped", "collisions", "min_separation", "min_clearance", "obstacles",
+                "trapped", "collisions", "frozen", "min_separation", "min_clearance", "obstacles",
                 "last_obstacle_encounter", "formation_recovery", "velocity_consensus_time",
                 "final_formation_error", "all_finite", "metrics_enabled", "check"]
 THRESHOLD_KEYS = ["arrival_tolerance", "arrival_speed", "safety_distance", "formation_tolerance",
@@ -76,7 +76,8 @@ THRESHOLD_KEYS = ["arrival_tolerance", "arrival_speed", "safety_distance", "form
                   "trapped_window", "trapped_progress", "acceleration_limit", "encounter_distance"]
 UAV_KEYS = ["id", "arrived", "arrival_time", "final_distance", "stagnated", "stagnation_time",
             "stagnation_position", "trapped", "trapped_time", "trapped_position", "trapped_at_end",
-            "peak_acceleration", "peak_acceleration_time", "time_at_acceleration_limit"]
+            "peak_acceleration", "peak_acceleration_time", "time_at_acceleration_limit",
+            "frozen_steps", "frozen_time"]
 OBSTACLE_KEYS = ["obstacle", "type", "moving", "min_clearance", "uav", "time"]
 
 failures = []
@@ -163,6 +164,13 @@ def cmd_usage(exe, scenario):
         ([scenario, "--pairs", "linkd"], "--pairs: expected all, linked, none or auto, got 'linkd' (did you mean 'linked'?)"),
         ([scenario, "--pairs="], "--pairs: expected all, linked, none or auto, got ''"),
         ([scenario, "--pairs", "ALL"], "--pairs: expected all, linked, none or auto, got 'ALL'"),
+        # Issue 13, item 10: a value of two YAML documents kept the first, silently; a tag outside
+        # the core schema was ignored.
+        ([scenario, "--set", "time.dt=0.05\n---\n0.1"],
+         # (the terminal shows the newlines escaped)
+         "time.dt: the value '0.05\\n---\\n0.1' holds more than one YAML document"),
+        ([scenario, "--set", "name=!!binary aGVsbG8="],
+         "name: the value '!!binary aGVsbG8=' has the unsupported tag '!!binary'"),
     ]
     for args, expected in cases:
         rc, out, err = run([exe] + args)
@@ -500,6 +508,20 @@ def check_metrics_outputs(out_dir, stdout, n, traj, times, expected_pairs=None):
         for k in ("last_obstacle_encounter", "velocity_consensus_time"):
             check(js[k] is None, "%s %r with metrics disabled" % (k, js[k]))
         return
+    # Contacts between samples (always computed): a count agrees with its deepest entry, and any
+    # contact fails the check.
+    between = js["collisions"]["between_steps"]
+    for kind, other in (("uav_uav", "other_uav"), ("uav_obstacle", "obstacle")):
+        b = between[kind]
+        check(set(b) == {"count", "first_time", "deepest"}, "between_steps.%s keys %r" % (kind, sorted(b)))
+        if b["count"] == 0:
+            check(b["first_time"] is None and b["deepest"] is None, "between_steps.%s %r" % (kind, b))
+        else:
+            check(set(b["deepest"]) == {"uav", other, "distance", "time"} and not js["check"]["passed"],
+                  "between_steps.%s %r with check %r" % (kind, b, js["check"]))
+    check(("between steps   UAV-UAV: none; UAV-obstacle: none" in stdout) ==
+          (between["uav_uav"]["count"] == 0 and between["uav_obstacle"]["count"] == 0),
+          "terminal 'between steps' line disagrees with summary.json %r" % between)
     col = term.get("collisions")
     if check(col is not None, "terminal summary lacks the collisions line"):
         check(col == (episodes_text(js["collisions"]["uav_uav"]), episodes_text(js["collisions"]["uav_obstacle"])),

@@ -400,3 +400,105 @@ TEST_CASE("the simulator observes every step, and metrics.enabled = false turns 
   CHECK(off.statistics().min_clearance_seen().distance ==
         sim.statistics().min_clearance_seen().distance);
 }
+
+namespace {
+
+void require_same_between(const RunStatistics<double>::BetweenSteps& a,
+                          const RunStatistics<double>::BetweenSteps& b) {
+  REQUIRE(a.count == b.count);
+  REQUIRE(a.first_time == b.first_time);
+  REQUIRE(same_bits(a.deepest.distance, b.deepest.distance));
+  REQUIRE(a.deepest.uav == b.deepest.uav);
+  REQUIRE(a.deepest.other == b.deepest.other);
+  REQUIRE(same_bits(a.deepest.time, b.deepest.time));
+}
+
+}  // namespace
+
+TEST_CASE("contacts between samples: the same with the broadphase, any thread count, all pairs",
+          "[simulator][swept]") {
+  // A1 with 1 s steps at 10 m/s among 400 thin (1 m) obstacles, half the UAVs flying each way:
+  // UAVs cross obstacles and pass each other between samples (issue 13, item 2), which the
+  // sampled statistics cannot see.
+  Scenario<double> sc = crowded(200, 400, 260, Algorithm::classic_apf, 14);
+  sc.dt = 1;
+  sc.controller.classic.influence_distance = 1;
+  sc.safety_distance = 8;  // crowded() starts UAVs >= 8 m apart
+  for (ObstacleTrack<double>& t : sc.obstacles) t.body.radius = 1;
+  // Every other UAV flies the opposite way (where that target is clear of the obstacles).
+  for (std::size_t k = 1; k < sc.uavs.size(); k += 2) {
+    UavSpec<double>& u = sc.uavs[k];
+    const Vec3<double> back = u.start.position - (u.target - u.start.position);
+    bool clear = true;
+    for (const ObstacleTrack<double>& t : sc.obstacles)
+      clear = clear && (t.moving || closest_surface_point(t.body, back).signed_distance > 3);
+    if (clear) u.target = back;
+  }
+  REQUIRE(validate(sc).empty());
+  Simulator<double> reference(sc, {1, false});
+  Simulator<double> culled(sc, {1, true});
+  Simulator<double> threaded(sc, {3, true});
+  // The independent count: every UAV's segment against every obstacle and every other UAV's.
+  std::size_t obstacle_contacts = 0, uav_contacts = 0;
+  std::vector<AgentState<double>> before = reference.states();
+  for (int k = 0; k < 60; ++k) {
+    reference.step();
+    culled.step();
+    threaded.step();
+    const std::vector<AgentState<double>>& after = reference.states();
+    const double t0 = k * sc.dt, t1 = (k + 1) * sc.dt;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      for (const ObstacleTrack<double>& o : sc.obstacles) {
+        const auto a = swept_clearance(o, t0, t1, before[i].position, after[i].position,
+                                       std::numeric_limits<double>::infinity());
+        if (a->distance <= 0 && a->start > 0 && a->end > 0) ++obstacle_contacts;
+      }
+      for (std::size_t j = i + 1; j < after.size(); ++j) {
+        const Approach<double> a =
+            closest_approach(Vec3<double>(before[i].position - before[j].position),
+                             Vec3<double>(after[i].position - after[j].position));
+        const double s = sc.safety_distance;
+        if (a.distance < s && a.start >= s && a.end >= s) ++uav_contacts;
+      }
+    }
+    before = after;
+  }
+  const RunStatistics<double>& r = reference.statistics();
+  CHECK(r.uav_obstacle_between().count == obstacle_contacts);
+  CHECK(r.uav_uav_between().count == uav_contacts);
+  CHECK(obstacle_contacts > 0);
+  CHECK(uav_contacts > 0);
+  CHECK(r.uav_obstacle_between().deepest.distance <= 0);
+  CHECK(r.uav_uav_between().deepest.distance < sc.safety_distance);
+  for (const Simulator<double>* s : {&culled, &threaded}) {
+    require_same_between(r.uav_obstacle_between(), s->statistics().uav_obstacle_between());
+    require_same_between(r.uav_uav_between(), s->statistics().uav_uav_between());
+  }
+}
+
+TEST_CASE("a UAV whose position stops changing while it flies is flagged frozen", "[metrics]") {
+  // At x = 1e7 m (the largest coordinate validate() accepts) a double's spacing is 1.9e-9 m:
+  // 0.5 m/s x 1e-9 s (the smallest dt it accepts) rounds away every step, though each value is
+  // in range. The run statistics must say so rather than report a UAV that simply stands.
+  Scenario<double> sc;
+  sc.uavs.resize(1);
+  sc.uavs[0].start.position = {1e7, 0, 20};
+  sc.uavs[0].start.velocity = {-0.5, 0, 0};
+  sc.uavs[0].target = {1e7 - 1024, 0, 20};
+  sc.dynamics.max_speed = 0.5;
+  sc.dt = 1e-9;
+  sc.duration = 1e-8;
+  REQUIRE(validate(sc).empty());
+  Simulator<double> far(sc);
+  while (!far.finished()) far.step();
+  REQUIRE(far.step_count() == 10);
+  CHECK(far.statistics().frozen(0).frozen());
+  CHECK(far.statistics().frozen(0).steps == 10);
+  CHECK(far.statistics().frozen(0).first_time == Approx(1e-9));
+  // Near the origin the same flight moves and is not frozen.
+  sc.uavs[0].start.position = {0, 0, 20};
+  sc.uavs[0].target = {-1024, 0, 20};
+  Simulator<double> near(sc);
+  while (!near.finished()) near.step();
+  CHECK_FALSE(near.statistics().any_frozen());
+}

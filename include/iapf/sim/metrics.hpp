@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -77,6 +78,15 @@ class RunStatistics {
     trap_window_ = trapped_window;
     trap_progress_ = trapped_progress;
   }
+  /// The same, with the "frozen" threshold (see FrozenRecord): a UAV at least this fast [m/s]
+  /// whose position does not change over a step.
+  RunStatistics(std::size_t n, S arrival_tolerance, S arrival_speed, S trapped_window,
+                S trapped_progress, S frozen_speed)
+      : RunStatistics(n, arrival_tolerance, arrival_speed, trapped_window, trapped_progress) {
+    frozen_speed_ = frozen_speed;
+    frozen_.resize(n);
+    last_position_.resize(n);
+  }
 
   void observe(S t, Span<const AgentState<S>> states, Span<const Vec3<S>> targets,
                Span<const Obstacle<S>> obstacles) noexcept {
@@ -94,8 +104,19 @@ class RunStatistics {
       clearance_ = cl;
       clearance_time_ = t;
     }
+    const bool frozen_check = observations_ > 0 && frozen_.size() == states.size();
     for (std::size_t i = 0; i < states.size(); ++i) {
       if (!all_finite(states[i])) finite_ = false;
+      if (i < frozen_.size()) {
+        // x1 = x0 + v1 dt (dynamics.hpp) leaves x unchanged with v1 != 0 only when v1 dt is
+        // below the rounding of x (coordinates of 1e17 m, a dt of 1e-300 s, ...).
+        if (frozen_check && states[i].position == last_position_[i] &&
+            states[i].velocity.norm() >= frozen_speed_) {
+          FrozenRecord& f = frozen_[i];
+          if (f.steps++ == 0) f.first_time = t;
+        }
+        last_position_[i] = states[i].position;
+      }
       // Arrival time: the start of the final stay within tolerance (reset when it leaves).
       const bool arrived = has_arrived(states[i], targets[i]);
       if (arrived) {
@@ -105,6 +126,56 @@ class RunStatistics {
       }
       if (i < trap_.size()) observe_progress(trap_[i], t, states[i], targets[i], arrived);
     }
+    ++observations_;
+  }
+
+  /// A contact between two samples (issue 13, item 2): over the step ending at this observation a
+  /// UAV pair came closer than the safety distance, or a UAV passed inside an obstacle, while it
+  /// was clear at both of the step's samples, so that observe() could not see it (swept.hpp).
+  struct SweptContact {
+    std::uint32_t uav = 0;    ///< 0-based
+    std::uint32_t other = 0;  ///< the other UAV (0-based, > uav) or the obstacle (0-based index)
+    S distance = S(0);        ///< the closest approach [m] (signed for obstacles: < 0 inside)
+    S time = S(0);            ///< when it was reached [s]
+  };
+  /// The contacts of one kind between samples over the run: how many (one per pair and step), the
+  /// first, and the deepest (smallest distance; for UAV pairs its `other` is a UAV).
+  struct BetweenSteps {
+    std::size_t count = 0;
+    std::optional<S> first_time;
+    SweptContact deepest{0, 0, std::numeric_limits<S>::infinity(), S(0)};
+  };
+  /// Takes the contacts of the step that just ended, each list in any order.
+  void observe_between(Span<const SweptContact> uav_pairs,
+                       Span<const SweptContact> obstacle_pairs) noexcept {
+    const auto take = [](BetweenSteps& b, Span<const SweptContact> list) {
+      for (const SweptContact& c : list) {
+        if (b.count++ == 0 || c.time < *b.first_time) b.first_time = c.time;
+        if (c.distance < b.deepest.distance) b.deepest = c;
+      }
+    };
+    take(uav_uav_between_, uav_pairs);
+    take(uav_obstacle_between_, obstacle_pairs);
+  }
+  const BetweenSteps& uav_uav_between() const noexcept { return uav_uav_between_; }
+  const BetweenSteps& uav_obstacle_between() const noexcept { return uav_obstacle_between_; }
+
+  /// "Frozen": steps over which a UAV flying at least frozen_speed [m/s] (the speed after the
+  /// step) kept its position bit for bit, its motion lost to rounding (issue 13, item 8: at
+  /// coordinates of 1e17 m a 10 m/s UAV never moves). Only with the six-argument constructor.
+  struct FrozenRecord {
+    std::size_t steps = 0;
+    std::optional<S> first_time;  ///< [s] the end of the first such step
+    bool frozen() const noexcept { return steps > 0; }
+  };
+  /// UAV k (0-based); a record with no steps without the frozen check.
+  FrozenRecord frozen(std::size_t k) const noexcept {
+    return k < frozen_.size() ? frozen_[k] : FrozenRecord{};
+  }
+  bool any_frozen() const noexcept {
+    for (const FrozenRecord& f : frozen_)
+      if (f.frozen()) return true;
+    return false;
   }
 
   /// The commands of this instant (one per UAV, applied for the next dt): the peak |u| and the
@@ -214,6 +285,11 @@ class RunStatistics {
   std::vector<TrapRecord> trap_;
   std::vector<ControlRecord> control_;
   S trap_window_ = S(30), trap_progress_ = S(1);
+  std::size_t observations_ = 0;
+  BetweenSteps uav_uav_between_, uav_obstacle_between_;
+  S frozen_speed_ = S(0.1);
+  std::vector<FrozenRecord> frozen_;
+  std::vector<Vec3<S>> last_position_;
 };
 
 /// One UAV pair at one instant: Fig. 5's relative distance and relative height, and the formation

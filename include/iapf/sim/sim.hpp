@@ -15,4 +15,5 @@
 #include "iapf/sim/sensing.hpp"
 #include "iapf/sim/simulator.hpp"
 #include "iapf/sim/spatial_grid.hpp"
+#include "iapf/sim/swept.hpp"
 #include "iapf/sim/thread_pool.hpp"

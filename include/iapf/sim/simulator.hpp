@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@
 #include "iapf/sim/proximity.hpp"
 #include "iapf/sim/scenario.hpp"
 #include "iapf/sim/sensing.hpp"
+#include "iapf/sim/swept.hpp"
 #include "iapf/sim/thread_pool.hpp"
 
 namespace iapf {
@@ -146,12 +148,19 @@ class Simulator {
       w.sensed.reserve(n);
       w.near_obstacles.reserve(m);
       w.ids.reserve(n > m ? n : m);
+      w.swept_ids.reserve(m);
     }
     uav_chunks_ = (n + kUavChunk - 1) / kUavChunk;
     obstacle_chunks_ = (m + kObstacleChunk - 1) / kObstacleChunk;
     parallel_ = pool_->size() > 1 && (uav_chunks_ >= 2 || obstacle_chunks_ >= 4);
     close_chunks_.resize(uav_chunks_);
     for (auto& c : close_chunks_) c.reserve(kUavChunk);
+    swept_uav_chunks_.resize(uav_chunks_);
+    swept_obstacle_chunks_.resize(uav_chunks_);
+    for (auto& c : swept_uav_chunks_) c.reserve(kUavChunk);
+    for (auto& c : swept_obstacle_chunks_) c.reserve(kUavChunk);
+    swept_uav_.reserve(n);
+    swept_obstacle_.reserve(n);
     inside_chunks_.resize(obstacle_chunks_);
     for (auto& c : inside_chunks_) c.reserve(kObstacleChunk);
     proximity_.reserve(n, m);
@@ -168,6 +177,9 @@ class Simulator {
     max_step_ = sc_.dynamics.max_speed * sc_.dt;
     for (const ObstacleTrack<S>& t : sc_.obstacles)
       if (t.moving && t.speed * sc_.dt > max_obstacle_step_) max_obstacle_step_ = t.speed * sc_.dt;
+    // How far a body can be at the end of a step from a contact during it (swept_contacts()).
+    swept_obstacle_radius_ = S(1.01) * (max_step_ + max_obstacle_step_);
+    swept_uav_radius_ = sc_.safety_distance + S(2.02) * max_step_;
     per_obstacle_ = !options_.broadphase || sc_.metrics.enabled;
     uav_obstacle_nearest_.assign(per_obstacle_ ? 0 : n, Nearest<S>());
     for (std::size_t o = 0; o < m; ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
@@ -175,7 +187,8 @@ class Simulator {
       // Obstacle columns twice the control reach: a range query reads 2 x 2 or 3 x 3 columns.
       broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_, S(2) * reach_);
     stats_ = RunStatistics<S>(n, sc_.stop.arrival_tolerance, sc_.stop.arrival_speed,
-                              sc_.metrics.trapped_window, sc_.metrics.trapped_progress);
+                              sc_.metrics.trapped_window, sc_.metrics.trapped_progress,
+                              sc_.metrics.stagnation_speed);
     commands_.resize(n);
     acceleration_limit_ = effective_max_acceleration(sc_.controller);
     metrics_ = FormationMetrics<S>(sc_);
@@ -301,6 +314,7 @@ class Simulator {
     std::vector<SensedUav<S>> sensed;
     std::vector<Obstacle<S>> near_obstacles;
     std::vector<std::uint32_t> ids;
+    std::vector<std::uint32_t> swept_ids;  ///< swept_contacts()' own obstacle query
   };
 
   /// The pool for steps with enough work to share (several UAV chunks, or many obstacles): below
@@ -334,6 +348,8 @@ class Simulator {
         Scratch& w = scratch_[worker];
         const std::size_t end = chunk_end(c, kUavChunk, states_.size());
         close_chunks_[c].clear();
+        swept_uav_chunks_[c].clear();
+        swept_obstacle_chunks_[c].clear();
         // With the broadphase, UAVs in the grid's spatial order: neighbouring UAVs read the same
         // grid columns and obstacles, so memory stays in cache (the random order of UAV ids made
         // obstacle queries cache-miss bound). Each UAV's result is the same in any
@@ -408,6 +424,7 @@ class Simulator {
       for (std::uint32_t j : w.ids) w.sensed.push_back(sensed(j));
       w.ids.clear();
       broadphase_.obstacles_near(xi, reach_, w.ids);
+      if (steps_ > 0) swept_contacts(i, w, chunk);  // reads w.ids: before it is reused below
       w.near_obstacles.clear();
       for (std::uint32_t o : w.ids) w.near_obstacles.push_back(obstacles_[o]);
       in.obstacles = Span<const Obstacle<S>>(w.near_obstacles.data(), w.near_obstacles.size());
@@ -422,12 +439,68 @@ class Simulator {
     } else {
       for (std::size_t j = 0; j < states_.size(); ++j) sense(j);
       in.obstacles = Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size());
+      if (steps_ > 0) swept_contacts(i, w, chunk);
     }
     in.time = time_;
     in.self = self_view(i);
     in.messages = Span<const NeighbourMessage<S>>(w.inbox.data(), w.inbox.size());
     in.sensed_uavs = Span<const SensedUav<S>>(w.sensed.data(), w.sensed.size());
     return ctl.step(in, memory_[i]);  // UAV i's memory: only its own step touches it
+  }
+
+  /// UAV i's contacts over the step that just ended that the samples cannot see (swept.hpp):
+  /// closer than the safety distance to a UAV j > i, or inside an obstacle, between two samples
+  /// at which it was clear. The candidates are the bodies that can be within one step's relative
+  /// motion at the end of it: the control pass's lists when they reach that far (w.ids: the
+  /// obstacles within reach_, w.sensed: the UAVs within range_, both around x_i now), else a
+  /// query of their own; every body without the broadphase.
+  void swept_contacts(std::size_t i, Scratch& w, std::size_t chunk) noexcept {
+    const Vec3<S>& p1 = states_[i].position;
+    const Vec3<S>& p0 = next_[i].position;  // after the swap: the previous step's state
+    if (!detail::all_finite(p0) || !detail::all_finite(p1)) return;
+    const S t1 = time_, t0 = static_cast<S>(steps_ - 1) * sc_.dt;
+    const auto obstacle = [&](std::size_t o) {
+      const std::optional<Approach<S>> a = swept_clearance(sc_.obstacles[o], t0, t1, p0, p1, S(0));
+      if (a && a->start > S(0) && a->end > S(0) && a->distance <= S(0))
+        swept_obstacle_chunks_[chunk].push_back({static_cast<std::uint32_t>(i),
+                                                 static_cast<std::uint32_t>(o), a->distance,
+                                                 t0 + a->fraction * sc_.dt});
+    };
+    const S safety = sc_.safety_distance;
+    const S own_step = (p1 - p0).norm();
+    const auto uav = [&](std::size_t j) {
+      if (j <= i) return;
+      const Vec3<S> d1 = p1 - states_[j].position;
+      // The pair's relative motion is at most own_step + max_step_: farther apart cannot touch.
+      if (!(d1.norm() < safety + own_step + S(1.01) * max_step_)) return;
+      const Approach<S> a = closest_approach(Vec3<S>(p0 - next_[j].position), d1);
+      if (a.start >= safety && a.end >= safety && a.distance < safety)
+        swept_uav_chunks_[chunk].push_back({static_cast<std::uint32_t>(i),
+                                            static_cast<std::uint32_t>(j), a.distance,
+                                            t0 + a.fraction * sc_.dt});
+    };
+    if (!options_.broadphase) {
+      for (std::size_t o = 0; o < obstacles_.size(); ++o) obstacle(o);
+      if (safety > S(0))
+        for (std::size_t j = i + 1; j < states_.size(); ++j) uav(j);
+      return;
+    }
+    if (reach_ >= swept_obstacle_radius_) {
+      for (std::uint32_t o : w.ids) obstacle(o);
+    } else {
+      w.swept_ids.clear();
+      broadphase_.obstacles_near(p1, swept_obstacle_radius_, w.swept_ids);
+      for (std::uint32_t o : w.swept_ids) obstacle(o);
+    }
+    if (!(safety > S(0))) return;
+    if (range_ >= swept_uav_radius_) {
+      for (const SensedUav<S>& u : w.sensed) uav(static_cast<std::size_t>(u.id - 1));
+    } else {
+      const S r = swept_uav_radius_ + detail::query_slack(swept_uav_radius_,
+                                                          p1.cwiseAbs().maxCoeff());
+      broadphase_.grid().for_each_near(Box3<S>{p1, p1}, r,
+                                       [&](std::size_t j, const Vec3<S>&) { uav(j); });
+    }
   }
 
   /// What UAV k (0-based) senses of itself now: its state, or with sensing noise its noisy view
@@ -456,6 +529,22 @@ class Simulator {
     }
     if (sc_.metrics.enabled) metrics_.observe(time_, states, proximity_);
     stats_.observe(time_, states, targets, proximity_.separation, proximity_.clearance);
+    if (steps_ > 0) {  // the contacts between the last two samples, in (uav, other) order
+      swept_uav_.clear();
+      swept_obstacle_.clear();
+      for (const auto& c : swept_uav_chunks_)
+        swept_uav_.insert(swept_uav_.end(), c.begin(), c.end());
+      for (const auto& c : swept_obstacle_chunks_)
+        swept_obstacle_.insert(swept_obstacle_.end(), c.begin(), c.end());
+      const auto by_pair = [](const SweptContact& a, const SweptContact& b) {
+        return a.uav != b.uav ? a.uav < b.uav : a.other < b.other;
+      };
+      std::sort(swept_uav_.begin(), swept_uav_.end(), by_pair);
+      std::sort(swept_obstacle_.begin(), swept_obstacle_.end(), by_pair);
+      stats_.observe_between(Span<const SweptContact>(swept_uav_.data(), swept_uav_.size()),
+                             Span<const SweptContact>(swept_obstacle_.data(),
+                                                      swept_obstacle_.size()));
+    }
     for (std::size_t k = 0; k < outputs_.size(); ++k) commands_[k] = outputs_[k].acceleration;
     stats_.observe_controls(time_, Span<const Vec3<S>>(commands_.data(), commands_.size()),
                             acceleration_limit_, sc_.dt);
@@ -497,6 +586,11 @@ class Simulator {
   std::vector<Nearest<S>> uav_obstacle_nearest_;
   S max_obstacle_step_ = S(0);
   std::vector<std::vector<IndexPair>> close_chunks_, inside_chunks_;
+  using SweptContact = typename RunStatistics<S>::SweptContact;
+  /// Per UAV chunk: the contacts between samples (swept_contacts()), and their merge.
+  std::vector<std::vector<SweptContact>> swept_uav_chunks_, swept_obstacle_chunks_;
+  std::vector<SweptContact> swept_uav_, swept_obstacle_;
+  S swept_obstacle_radius_ = S(0), swept_uav_radius_ = S(0);
   Broadphase<S> broadphase_;
   Proximity<S> proximity_;
   mutable std::vector<std::uint32_t> lyapunov_ids_;  ///< lyapunov()'s candidate obstacles
