@@ -2,6 +2,7 @@
 // The per-UAV control law (Eq. 27) and the baselines of §5.2, as one UAV computes it on board.
 #include <catch2/catch.hpp>
 #include <limits>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -398,4 +399,100 @@ TEST_CASE("more obstacles than one batch holds are all summed", "[controller]") 
   const ControlOutput<S> out = c.step(in);
   CHECK_FALSE(out.barrier);
   CHECK((out.repulsive - expected).norm() <= 1e-9 * expected.norm());
+}
+
+namespace {
+
+/// One step of a UAV 100 m from its target, beside a sphere, with one neighbour's message and one
+/// sensed UAV: every field of Eq. 27 (or of the baseline) is active.
+template <class S>
+ControlOutput<S> busy_step(const Controller<S>& c) {
+  AgentState<S> self;
+  self.position = Vec3<S>(100, 300, 120);
+  self.velocity = Vec3<S>(3, -3, S(0.5));
+  const std::vector<NeighbourMessage<S>> msgs = {
+      message<S>(2, Vec3<S>(85, 290, 90), Vec3<S>(S(3.5), S(-3.5), 0), Vec3<S>(-14, -14, 0))};
+  const std::vector<SensedUav<S>> sensed = {{2, msgs[0].state.position}};
+  Obstacle<S> sphere;
+  sphere.position = Vec3<S>(110, 300, 100);
+  sphere.radius = 10;
+  const std::vector<Obstacle<S>> obstacles = {sphere};
+  ControlInput<S> in;
+  in.self = self;
+  in.messages = msgs;
+  in.sensed_uavs = sensed;
+  in.obstacles = obstacles;
+  return c.step(in);
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("every parameter at either edge of the validated window gives a finite, "
+                   "non-zero command",
+                   "[controller][validation]", float, double) {
+  // Issue 13, item 8: values that pass "finite and > 0" but overflow (a gain of 1.8e308, a length
+  // unit of 5e-324) made every command zero. validate() now keeps parameters within
+  // [kMinMagnitude, kMaxMagnitude]; this is the claim that the window is computable, one
+  // parameter at a time at each edge, for each algorithm, in float and double.
+  using S = TestType;
+  struct Knob {
+    const char* name;
+    S& (*get)(ControllerParams<S>&);
+  };
+  const Knob knobs[] = {
+      {"gamma1", [](ControllerParams<S>& p) -> S& { return p.gains.gamma1; }},
+      {"gamma2", [](ControllerParams<S>& p) -> S& { return p.gains.gamma2; }},
+      {"gamma3", [](ControllerParams<S>& p) -> S& { return p.gains.gamma3; }},
+      {"switch_distance", [](ControllerParams<S>& p) -> S& { return p.attractive.switch_distance; }},
+      {"classic.attractive_gain",
+       [](ControllerParams<S>& p) -> S& { return p.classic.attractive_gain; }},
+      {"classic.repulsive_gain", [](ControllerParams<S>& p) -> S& { return p.classic.repulsive_gain; }},
+      {"classic.influence_distance",
+       [](ControllerParams<S>& p) -> S& { return p.classic.influence_distance; }},
+      {"length_unit", [](ControllerParams<S>& p) -> S& { return p.scales.length_unit; }},
+      {"velocity_unit", [](ControllerParams<S>& p) -> S& { return p.scales.velocity_unit; }},
+      {"force_limit", [](ControllerParams<S>& p) -> S& { return p.scales.force_limit; }},
+      {"unlinked_weight", [](ControllerParams<S>& p) -> S& { return p.unlinked_weight; }},
+      {"unlinked_distance", [](ControllerParams<S>& p) -> S& { return p.unlinked_distance; }},
+      {"velocity_damping", [](ControllerParams<S>& p) -> S& { return p.velocity_damping; }},
+      {"max_acceleration", [](ControllerParams<S>& p) -> S& { return p.max_acceleration; }},
+      {"repulsive.d_min", [](ControllerParams<S>& p) -> S& { return p.repulsive.d_min; }},
+      {"repulsive.d_max", [](ControllerParams<S>& p) -> S& { return p.repulsive.d_max; }},
+      {"inter_uav.d_min", [](ControllerParams<S>& p) -> S& { return p.inter_uav.d_min; }},
+      {"inter_uav.d_max", [](ControllerParams<S>& p) -> S& { return p.inter_uav.d_max; }},
+      {"robust.cruise_speed", [](ControllerParams<S>& p) -> S& { return p.robust.cruise_speed; }},
+      {"robust.approach_gain", [](ControllerParams<S>& p) -> S& { return p.robust.approach_gain; }},
+      {"robust.velocity_gain", [](ControllerParams<S>& p) -> S& { return p.robust.velocity_gain; }},
+      {"robust.max_acceleration",
+       [](ControllerParams<S>& p) -> S& { return p.robust.max_acceleration; }},
+  };
+  int steps = 0, impossible = 0;
+  for (Algorithm alg : {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27,
+                        Algorithm::iapf_consensus, Algorithm::robust})
+    for (const Knob& k : knobs)
+      for (double edge : {kMinMagnitude, kMaxMagnitude}) {
+        ControllerParams<S> p = paper_params<S>();
+        p.algorithm = alg;
+        p.unlinked_weight = S(1);
+        p.velocity_damping = S(0.5);
+        k.get(p) = static_cast<S>(edge);
+        INFO(to_string(alg) << ", " << k.name << " = " << edge);
+        const std::string name = k.name;
+        // d_min < d_max within the window: a d_min at the top or a d_max at the bottom edge
+        // cannot be; everything else must validate.
+        const bool d_min_top = edge == kMaxMagnitude && name.find("d_min") != std::string::npos;
+        const bool d_max_bottom = edge == kMinMagnitude && name.find("d_max") != std::string::npos;
+        if (d_min_top || d_max_bottom) {
+          CHECK_FALSE(Controller<S>::validate(p, uav1<S>()).empty());
+          ++impossible;
+          continue;
+        }
+        REQUIRE(Controller<S>::validate(p, uav1<S>()).empty());
+        const ControlOutput<S> out = busy_step(Controller<S>(p, uav1<S>()));
+        CHECK(out.acceleration.allFinite());
+        CHECK(out.acceleration.norm() > S(0));
+        ++steps;
+      }
+  CHECK(impossible == 5 * 4);
+  CHECK(steps == 5 * 22 * 2 - impossible);
 }

@@ -145,7 +145,7 @@ iapf::ControllerParams<S> random_params(Gen<S>& g, Algorithm alg,
   p.scales.length_unit = g.chance(0.5) ? S(1) : g.log_uniform(1e-3, 1e3);
   p.scales.velocity_unit = g.chance(0.5) ? S(1) : g.log_uniform(1e-3, 1e3);
   p.scales.exponent_cap = static_cast<S>(g.uniform(1e-3, 60));
-  p.scales.force_limit = g.log_uniform(1e-3, 1e30);
+  p.scales.force_limit = g.log_uniform(1e-3, 1e9);  // validate()'s window (validation.hpp)
   p.surface_point =
       g.chance(0.7) ? iapf::SurfacePointRule::closest_point : iapf::SurfacePointRule::centre_line;
   const iapf::DistanceBackend b =
@@ -154,7 +154,7 @@ iapf::ControllerParams<S> random_params(Gen<S>& g, Algorithm alg,
   p.unlinked_weight = g.chance(0.3) ? S(0) : g.log_uniform(1e-3, 1e2);
   p.unlinked_distance = g.log_uniform(1e-2, 1e3);
   p.velocity_damping = g.chance(0.5) ? S(0) : g.log_uniform(1e-3, 1e2);
-  p.max_acceleration = g.log_uniform(1e-3, 1e30);
+  p.max_acceleration = g.log_uniform(1e-3, 1e9);
   p.message_timeout = g.chance(0.5) ? std::numeric_limits<S>::infinity() : g.log_uniform(1e-3, 1e3);
   return p;
 }
@@ -165,7 +165,7 @@ Case<S> random_case(Gen<S>& g, Algorithm alg) {
   c.params = random_params(g, alg, &c.backend);
   iapf::UavSetup<S>& u = c.setup;
   u.id = g.integer(1, 8);
-  u.target = g.vec(20);
+  u.target = g.vec(7);  // validate() keeps configured coordinates within +-1e7 (inputs: any)
   u.formation_offset = g.vec(6);
   u.expected_velocity = g.vec(3);
   const int links = g.integer(0, 5);

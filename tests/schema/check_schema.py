@@ -50,6 +50,11 @@ except ImportError as e:  # pragma: no cover - depends on the machine
 # ---- the classification of tests/cli/invalid/*.yaml --------------------------------------------
 
 REJECTED = {
+    "coordinates_too_far.yaml": "maximum: a coordinate beyond +-1e7 (the coordinate window)",
+    "gain_overflows.yaml": "maximum: a gain above 1e9 (the magnitude window)",
+    "length_unit_subnormal.yaml": "minimum: a length unit below 1e-9 (the magnitude window)",
+    "max_speed_huge.yaml": "maximum: a speed above 1e9 (the magnitude window)",
+    "unsupported_tag.yaml": "type: a !!binary value decodes to bytes, which no key takes",
     "algorithm_not_a_scalar.yaml": "enum: a list where an algorithm name belongs",
     "bad_algorithm.yaml": "enum: 'iapf_consensu' is no algorithm",
     "bool_expected.yaml": "type: 'maybe' is neither a boolean nor yes/no/on/off",
@@ -113,6 +118,7 @@ REJECTED = {
 }
 
 BEYOND_SCHEMA = {
+    "override_creates_unknown.yaml": "valid as a file: the error comes from its --set argument",
     "adjacency_wrong_size.yaml": "a row's length against the number of UAVs",
     "asymmetric_adjacency.yaml": "a_ij = a_ji across entries",
     "communication_bursts_too_short.yaml": "burst_length >= loss / (1 - loss): a relation of two keys",

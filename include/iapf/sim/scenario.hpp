@@ -231,6 +231,8 @@ ConfigIssues validate(const Scenario<S>& sc) {
   c.non_negative("stop.hold_time", sc.stop.hold_time);
   if (!(sc.sensing_range >= S(0)) || !std::isfinite(sc.sensing_range))
     c.add("sensing.uav_range", "must be finite and >= 0 (0: controller.inter_uav.d_max)");
+  else
+    c.non_negative("sensing.uav_range", sc.sensing_range);  // the magnitude window
   c.positive("metrics.formation_tolerance", sc.metrics.formation_tolerance);
   c.positive("metrics.velocity_tolerance", sc.metrics.velocity_tolerance);
   c.non_negative("metrics.hold_time", sc.metrics.hold_time);
