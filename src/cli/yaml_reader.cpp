@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "text.hpp"
 
@@ -98,22 +99,57 @@ NumberText parse_number_text(const std::string& s, double& out) {
   return NumberText::ok;
 }
 
-/// Records where each YAML document starts; ignores everything else.
+/// A tag of YAML's core schema, or none: the only tags a scenario may use. yaml-cpp gives "?" to
+/// a plain scalar or untagged collection and "!" to a quoted scalar. Any other tag (!!binary,
+/// !!timestamp, !local) was ignored, so a value meant as something else was read as text or a
+/// number (issue 13, item 10).
+bool core_schema_tag(const std::string& tag) {
+  if (tag.empty() || tag == "?" || tag == "!") return true;
+  static const char* const core[] = {"str", "int", "float", "bool", "null", "seq", "map"};
+  const std::string prefix = "tag:yaml.org,2002:";
+  if (tag.compare(0, prefix.size(), prefix) != 0) return false;
+  for (const char* c : core)
+    if (tag.compare(prefix.size(), std::string::npos, c) == 0) return true;
+  return false;
+}
+
+/// "!!binary" for tag:yaml.org,2002:binary; other tags as written.
+std::string tag_text(const std::string& tag) {
+  const std::string prefix = "tag:yaml.org,2002:";
+  return tag.compare(0, prefix.size(), prefix) == 0 ? "!!" + tag.substr(prefix.size()) : tag;
+}
+
+/// Records where each YAML document starts, and every tag outside the core schema (at most
+/// kMaxTags of them); ignores everything else.
 struct DocumentStarts : YAML::EventHandler {
+  static constexpr std::size_t kMaxTags = 100;
   std::vector<YAML::Mark> marks;
+  std::vector<std::pair<YAML::Mark, std::string>> bad_tags;
+  void tagged(const YAML::Mark& m, const std::string& tag) {
+    if (!core_schema_tag(tag) && bad_tags.size() < kMaxTags) bad_tags.emplace_back(m, tag);
+  }
   void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
+  void OnScalar(const YAML::Mark& m, const std::string& tag, YAML::anchor_t,
+                const std::string&) override {
+    tagged(m, tag);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string& tag, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    tagged(m, tag);
+  }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark& m, const std::string& tag, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    tagged(m, tag);
+  }
   void OnMapEnd() override {}
 };
+
+const char* const kCoreTags = "a scenario uses YAML's core schema: no tag, or !!str, !!int, "
+                              "!!float, !!bool, !!null, !!seq, !!map";
 
 }  // namespace
 
@@ -188,6 +224,9 @@ bool YamlReader::load(YAML::Node& root) {
       }
       return false;
     }
+    for (const auto& [mark, tag] : starts.bad_tags)
+      add({mark_location(mark), "", "unsupported tag '" + tag_text(tag) + "' (" + kCoreTags + ")"});
+    if (!starts.bad_tags.empty()) return false;
     root = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
     add({mark_location(e.mark), "", "YAML syntax error: " + e.msg});
@@ -217,6 +256,24 @@ void YamlReader::apply_overrides(YAML::Node& root) {
     YAML::Node value;
     if (o.parse_value) {
       try {
+        // One document, core-schema tags only, as in a file: YAML::Load() kept the first of
+        // "1\n---\n2" and dropped the rest silently (issue 13, item 10).
+        std::istringstream scan_in(o.value);
+        YAML::Parser parser(scan_in);
+        DocumentStarts starts;
+        for (int i = 0; i < 3 && parser.HandleNextDocument(starts); ++i) {
+        }
+        if (starts.marks.size() > 1) {
+          add({at, o.path, "the value '" + shorten(o.value) +
+                               "' holds more than one YAML document (a '---' or '...' in it)"});
+          continue;
+        }
+        if (!starts.bad_tags.empty()) {
+          add({at, o.path, "the value '" + shorten(o.value) + "' has the unsupported tag '" +
+                               tag_text(starts.bad_tags.front().second) + "' (" + kCoreTags +
+                               ")"});
+          continue;
+        }
         value = YAML::Load(o.value);
       } catch (const YAML::Exception& e) {
         add({at, o.path, "the value '" + o.value + "' is not valid YAML: " + e.msg});
@@ -389,6 +446,11 @@ YamlReader::Map YamlReader::open_map(const YAML::Node& n, const std::string& pat
 
 SourceLocation YamlReader::key_location(const std::string& path, const YAML::Node& key) const {
   if (const Override* o = override_for(path)) return {o->origin, 0, 0};
+  // A key that an override created on the way to its own (--set nonsense.deep=2 makes
+  // "nonsense"): blame that override, not the file's first line (issue 13, item 10).
+  if (key.Mark().is_null())
+    for (auto it = applied_.rbegin(); it != applied_.rend(); ++it)
+      if (at_or_under(it->path, path)) return {it->origin, 0, 0};
   if (key.Mark().is_null()) return locate(parent_path(path));
   return mark_location(key.Mark());
 }
