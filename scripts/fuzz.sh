@@ -10,9 +10,12 @@
 # Environment: IAPF_FUZZ_BUILD (build dir, default build-fuzz/), IAPF_FUZZ_JOBS (parallel
 # fuzzing processes per target, default 1). Needs clang++-14 and libFuzzer (Debian: clang-14,
 # libfuzzer-14-dev, and on Debian 12 libclang-rt-14-dev), installed here with apt-get when
-# missing and running as root. The seed corpus fuzz/corpus/<target>/ is only read; new inputs
-# go to <build>/corpus/<target>/ and crashing inputs to <build>/artifacts/ (rerun one with:
-# <build>/fuzz_<target> <artifact>).
+# missing and running as root. The seed corpora are only read: fuzz/corpus/<target>/, and for
+# the loader also every shipped scenario, the CLI test scenarios and the invalid fixtures of
+# tests/cli/invalid/ (each a different way to be wrong, so mutations start next to the error
+# paths). New inputs go to <build>/corpus/<target>/ and crashing inputs to <build>/artifacts/
+# (rerun one with: <build>/fuzz_<target> <artifact>). For hours of fuzzing on every core, with
+# the corpus kept and minimised between runs: scripts/fuzz-long.sh.
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -79,18 +82,30 @@ if [[ "$jobs" -gt 1 ]]; then
   parallel=(-jobs="$jobs" -workers="$jobs")  # logs in fuzz-N.log of the current directory
 fi
 
+# The seed directories of each target (the first argument after the options is where libFuzzer
+# writes; the others are read only).
+seeds_scenario_loader=("$root/fuzz/corpus/scenario_loader" "$root/scenarios"
+                       "$root/tests/cli/scenarios" "$root/tests/cli/invalid")
+seeds_control_step=("$root/fuzz/corpus/control_step")
+for d in "${seeds_scenario_loader[@]}"; do
+  [[ -d "$d" ]] || { echo "fuzz: error: seed directory $d is missing" >&2; exit 2; }
+done
+
 status=0
 for target in scenario_loader control_step; do
   work="$build/corpus/$target"
   mkdir -p "$work"
-  echo "fuzz: running fuzz_$target for ${seconds}s"
+  seeds_var="seeds_${target}[@]"
+  seeds=("${!seeds_var}")
+  echo "fuzz: running fuzz_$target for ${seconds}s from $(find "${seeds[@]}" -maxdepth 1 -type f |
+    wc -l) seed files in ${#seeds[@]} directories"
   # ASan: leaks count; UBSan: print the report and stop at the first.
   if ! ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1:${ASAN_OPTIONS:-}" \
        UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}" \
        "$build/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
          -max_len=8192 -print_final_stats=1 "${parallel[@]}" \
          -artifact_prefix="$build/artifacts/$target-" \
-         "$work" "$root/fuzz/corpus/$target"; then
+         "$work" "${seeds[@]}"; then
     echo "fuzz: FAILED: fuzz_$target found a problem; inputs in $build/artifacts/" >&2
     status=1
   fi
