@@ -139,8 +139,11 @@ def run_row(sim: str, sweep: str, x: float, scen: str, alg: str, seed: int, link
     arrived = sum(1 for u in s["uavs"] if u["arrived"])
     rec = s["formation_recovery"]
     row.update(status="ok", all_arrived=int(arrived == len(s["uavs"])), arrived=arrived,
-               uav_collisions=s["collisions"]["uav_uav"]["count"],
-               obstacle_collisions=s["collisions"]["uav_obstacle"]["count"],
+               # at the samples and between them (each step's swept segment)
+               uav_collisions=s["collisions"]["uav_uav"]["count"] +
+               s["collisions"]["between_steps"]["uav_uav"]["count"],
+               obstacle_collisions=s["collisions"]["uav_obstacle"]["count"] +
+               s["collisions"]["between_steps"]["uav_obstacle"]["count"],
                min_separation=s["min_separation"]["distance"],
                recovered=int(rec["after_encounter"] is not None),
                recovery_after_encounter=rec["after_encounter"],

@@ -279,11 +279,15 @@ def run_one(sim: str, m: dict, algorithm: str, workdir: Path, extra: list[str]) 
     sep = s["min_separation"]["distance"]
     clr = s["min_clearance"]["distance"]
     rec = s.get("formation_recovery") or {}
+    # A collision at a sample, or between two (each step's swept segment, issue 13).
+    between = s["collisions"].get("between_steps") or {}
     row.update(
         status="ok",
         arrived=int(all(a is not None for a in arrivals)),
-        uav_collision=int(sep is not None and sep < s["thresholds"]["safety_distance"]),
-        obstacle_collision=int(clr is not None and clr <= 0),
+        uav_collision=int((sep is not None and sep < s["thresholds"]["safety_distance"]) or
+                          (between.get("uav_uav") or {}).get("count", 0) > 0),
+        obstacle_collision=int((clr is not None and clr <= 0) or
+                               (between.get("uav_obstacle") or {}).get("count", 0) > 0),
         trapped=int(bool(s.get("trapped"))),
         arrival_time=max(arrivals) if all(a is not None for a in arrivals) else "",
         min_separation="" if sep is None else round(sep, 4),
