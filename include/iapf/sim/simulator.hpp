@@ -456,23 +456,61 @@ class Simulator {
   /// query of their own; every body without the broadphase.
   void swept_contacts(std::size_t i, Scratch& w, std::size_t chunk) noexcept {
     const Vec3<S>& p1 = states_[i].position;
+    if (!detail::all_finite(p1)) return;
+    const S safety = sc_.safety_distance;
+    // The obstacle candidates: every body whose surface can be within one step's relative motion
+    // of x_i now.
+    const std::uint32_t* ids = nullptr;
+    std::size_t count = obstacles_.size();
+    if (options_.broadphase) {
+      if (reach_ < swept_obstacle_radius_) {
+        w.swept_ids.clear();
+        broadphase_.obstacles_near(p1, swept_obstacle_radius_, w.swept_ids);
+        ids = w.swept_ids.data();
+        count = w.swept_ids.size();
+      } else {
+        ids = w.ids.data();
+        count = w.ids.size();
+      }
+      // Most UAVs touch nothing: decide that from x_i now, without the previous position (a
+      // cache miss per UAV, as the UAVs are visited in spatial order), by the nearest UAV
+      // (sense() just found it) and each candidate's box against the step's reach.
+      bool near = safety > S(0) && proximity_.uav_nearest[i].index >= 0 &&
+                  proximity_.uav_nearest[i].distance < swept_uav_radius_;
+      for (std::size_t k = 0; k < count && !near; ++k) {
+        const std::size_t o = ids[k];
+        const S r = S(1.01) * max_step_ + (moving_[o] ? S(1.01) * max_obstacle_step_ : S(0));
+        near = bounding_box(obstacles_[o]).squared_distance(p1) <= r * r;
+      }
+      if (!near) return;
+    }
     const Vec3<S>& p0 = next_[i].position;  // after the swap: the previous step's state
-    if (!detail::all_finite(p0) || !detail::all_finite(p1)) return;
+    if (!detail::all_finite(p0)) return;
     const S t1 = time_, t0 = static_cast<S>(steps_ - 1) * sc_.dt;
-    const auto obstacle = [&](std::size_t o) {
+    Box3<S> path;
+    path.extend(p0);
+    path.extend(p1);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t o = ids ? ids[k] : k;
+      // The cull on the current body first: in its frame the path stays within its step of the
+      // UAV's own path. Only then the track (10^4 tracks read at random are slow).
+      const S grow = moving_[o] ? S(1.01) * max_obstacle_step_ : S(0);
+      if (!(path.inflated(grow).squared_distance(bounding_box(obstacles_[o])) <= S(0))) continue;
       const std::optional<Approach<S>> a = swept_clearance(sc_.obstacles[o], t0, t1, p0, p1, S(0));
       if (a && a->start > S(0) && a->end > S(0) && a->distance <= S(0))
         swept_obstacle_chunks_[chunk].push_back({static_cast<std::uint32_t>(i),
                                                  static_cast<std::uint32_t>(o), a->distance,
                                                  t0 + a->fraction * sc_.dt});
-    };
-    const S safety = sc_.safety_distance;
+    }
+    if (!(safety > S(0))) return;
     const S own_step = (p1 - p0).norm();
+    const S reach = safety + own_step + S(1.01) * max_step_;
+    const S reach2 = reach * reach;
     const auto uav = [&](std::size_t j) {
       if (j <= i) return;
       const Vec3<S> d1 = p1 - states_[j].position;
       // The pair's relative motion is at most own_step + max_step_: farther apart cannot touch.
-      if (!(d1.norm() < safety + own_step + S(1.01) * max_step_)) return;
+      if (!(d1.squaredNorm() < reach2)) return;
       const Approach<S> a = closest_approach(Vec3<S>(p0 - next_[j].position), d1);
       if (a.start >= safety && a.end >= safety && a.distance < safety)
         swept_uav_chunks_[chunk].push_back({static_cast<std::uint32_t>(i),
@@ -480,20 +518,8 @@ class Simulator {
                                             t0 + a.fraction * sc_.dt});
     };
     if (!options_.broadphase) {
-      for (std::size_t o = 0; o < obstacles_.size(); ++o) obstacle(o);
-      if (safety > S(0))
-        for (std::size_t j = i + 1; j < states_.size(); ++j) uav(j);
-      return;
-    }
-    if (reach_ >= swept_obstacle_radius_) {
-      for (std::uint32_t o : w.ids) obstacle(o);
-    } else {
-      w.swept_ids.clear();
-      broadphase_.obstacles_near(p1, swept_obstacle_radius_, w.swept_ids);
-      for (std::uint32_t o : w.swept_ids) obstacle(o);
-    }
-    if (!(safety > S(0))) return;
-    if (range_ >= swept_uav_radius_) {
+      for (std::size_t j = i + 1; j < states_.size(); ++j) uav(j);
+    } else if (range_ >= swept_uav_radius_) {
       for (const SensedUav<S>& u : w.sensed) uav(static_cast<std::size_t>(u.id - 1));
     } else {
       const S r = swept_uav_radius_ + detail::query_slack(swept_uav_radius_,
