@@ -34,6 +34,7 @@ COLUMNS = [
     ("algorithm", "algo-|rithm", "algorithm"),
     ("arrived", "arrived|", "arrived"),
     ("stagnated", "stag-|nated", "stagnated"),
+    ("trapped", "trap-|ped", "trapped"),
     ("collisions", "collisions|uav/obst", "collisions UAV-UAV / UAV-obstacle"),
     ("min_separation", "min sep|[m]", "min separation [m]"),
     ("min_clearance", "min clear|[m]", "min clearance [m]"),
@@ -77,6 +78,15 @@ def static_clearance(summary):
     return min(vals) if vals else None
 
 
+def collisions(col, kind):
+    """Episodes at the samples plus contacts between them, or '?' when the metrics were off."""
+    sampled = (col.get(kind) or {}).get("count")
+    if sampled is None:
+        return "?"
+    between = ((col.get("between_steps") or {}).get(kind) or {}).get("count", 0)
+    return str(sampled + between)
+
+
 def row_values(summary):
     """The table row of one summary.json, as strings keyed like COLUMNS."""
     uavs = summary.get("uavs") or []
@@ -87,8 +97,9 @@ def row_values(summary):
         "algorithm": str(summary.get("algorithm")),
         "arrived": f"{sum(1 for u in uavs if u.get('arrived'))}/{len(uavs)}",
         "stagnated": str(sum(1 for u in uavs if u.get("stagnated"))),
-        "collisions": f"{(col.get('uav_uav') or {}).get('count', '?')} / "
-                      f"{(col.get('uav_obstacle') or {}).get('count', '?')}",
+        # at the samples plus between them (each step's swept segment)
+        "collisions": f"{collisions(col, 'uav_uav')} / {collisions(col, 'uav_obstacle')}",
+        "trapped": str(sum(1 for u in uavs if u.get("trapped"))),
         "min_separation": fmt((summary.get("min_separation") or {}).get("distance"), "n/a"),
         "min_clearance": fmt((summary.get("min_clearance") or {}).get("distance"), "n/a"),
         "min_clearance_moving": fmt(mov, "n/a") if mov is not None else "no moving",

@@ -65,9 +65,13 @@ def main():
         c.check(g("stagnated") == str(sum(bool(u["stagnated"]) for u in uavs)),
                 f"{a}: stagnated {g('stagnated')}")
         col_s = s["collisions"]
+        bs = col_s["between_steps"]
         c.check(g("collisions UAV-UAV / UAV-obstacle") ==
-                f"{col_s['uav_uav']['count']} / {col_s['uav_obstacle']['count']}",
+                f"{col_s['uav_uav']['count'] + bs['uav_uav']['count']} / "
+                f"{col_s['uav_obstacle']['count'] + bs['uav_obstacle']['count']}",
                 f"{a}: collisions {g('collisions UAV-UAV / UAV-obstacle')}")
+        c.check(g("trapped") == str(sum(bool(u["trapped"]) for u in uavs)),
+                f"{a}: trapped {g('trapped')}")
         close(g("min separation [m]"), num(s["min_separation"]["distance"]),
               f"{a}: min separation", c)
         close(g("min clearance [m]"), num(s["min_clearance"]["distance"]),
