@@ -30,6 +30,7 @@ option(IAPF_INSTALL "Generate the install rules (headers, CMake package, iapf_si
 option(IAPF_BUILD_TESTS "Build the unit tests and the install/consumer test" ${IAPF_IS_TOP_LEVEL})
 option(IAPF_BUILD_CLI "Build the iapf_sim command-line simulator (needs yaml-cpp)" ${IAPF_IS_TOP_LEVEL})
 option(IAPF_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+option(IAPF_BUILD_PYTHON "Build the Python module iapf (needs yaml-cpp, Python and nanobind)" OFF)
 option(IAPF_SANITIZE "Build our own targets (tests, CLI, bench) with ASan + UBSan" OFF)
 option(IAPF_WERROR "Treat warnings as errors on our own targets (never on the iapf:: targets)" ON)
 set(IAPF_INSTALL_CMAKEDIR "lib/cmake/iapf" CACHE STRING
@@ -123,8 +124,13 @@ function(iapf_watch_file out_var path)
   endif()
 endfunction()
 
-if(IAPF_BUILD_CLI)
-  add_subdirectory(src/cli)
+if(IAPF_BUILD_CLI OR IAPF_BUILD_PYTHON)
+  add_subdirectory(src/cli)  # iapf_cli_io (the loader, shared with Python) and iapf_sim
+endif()
+if(IAPF_BUILD_PYTHON AND IAPF_SANITIZE)
+  message(STATUS "iapf: no Python module in a sanitizer build (python3 cannot load an ASan module)")
+elseif(IAPF_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(IAPF_BUILD_TESTS)
@@ -181,6 +187,7 @@ endif()
 
 if(IAPF_IS_TOP_LEVEL)
   message(STATUS "iapf ${PROJECT_VERSION}: build type '${CMAKE_BUILD_TYPE}', tests ${IAPF_BUILD_TESTS}, "
-                 "cli ${IAPF_BUILD_CLI}, bench ${IAPF_BUILD_BENCH}, sanitize ${IAPF_SANITIZE}, "
+                 "cli ${IAPF_BUILD_CLI}, python ${IAPF_BUILD_PYTHON}, "
+                 "bench ${IAPF_BUILD_BENCH}, sanitize ${IAPF_SANITIZE}, "
                  "werror ${IAPF_WERROR}, install ${IAPF_INSTALL}")
 endif()

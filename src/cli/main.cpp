@@ -399,18 +399,17 @@ std::string directory_name(const std::string& name) {
   return s;
 }
 
-/// Steps between recorded rows: round(record_interval / dt), at least 1 (0: every step).
-std::size_t record_every(const Scenario<double>& sc) {
-  if (!(sc.record_interval > 0)) return 1;
-  const double ratio = sc.record_interval / sc.dt;
-  if (ratio >= 1e15) return static_cast<std::size_t>(1e15);  // effectively: first and last only
-  const double r = std::max(1.0, std::round(ratio));
-  if (std::abs(r * sc.dt - sc.record_interval) > 1e-9 * sc.record_interval)
+/// Steps between recorded rows (rows.hpp), with a note when record_interval is not a multiple
+/// of dt.
+std::size_t record_every_noted(const Scenario<double>& sc) {
+  bool exact = true;
+  const std::size_t r = record_every(sc, &exact);
+  if (!exact)
     std::fprintf(stderr,
                  "iapf_sim: note: time.record_interval %g s is not a multiple of time.dt %g s; "
-                 "recording every %.0f step%s (%g s)\n",
-                 sc.record_interval, sc.dt, r, r == 1 ? "" : "s", r * sc.dt);
-  return static_cast<std::size_t>(r);
+                 "recording every %zu step%s (%g s)\n",
+                 sc.record_interval, sc.dt, r, r == 1 ? "" : "s", static_cast<double>(r) * sc.dt);
+  return r;
 }
 
 void report_removed(const std::vector<std::string>& removed) {
@@ -473,7 +472,7 @@ int run(int argc, char** argv) {
 
   // The output's size, before anything is written: --pairs all with 100 000 UAVs wrote 50 GB in
   // five minutes, unannounced (issue 13, item 6).
-  const std::size_t every = record_every(sc);
+  const std::size_t every = record_every_noted(sc);
   const OutputEstimate size = estimate_output(*sim, every, opt.pairs);
   if (opt.max_output_bytes > 0 && size.total() > opt.max_output_bytes) {
     std::fprintf(stderr,
@@ -531,17 +530,10 @@ int run(int argc, char** argv) {
                  sc.duration / sc.dt);
   Progress progress(!opt.quiet && (opt.progress || Progress::stderr_is_terminal()), sc.duration);
   const auto wall_start = std::chrono::steady_clock::now();
-  if (!g_signal) recorder.record(*sim);
-  std::size_t since_record = 0;
-  while (!sim->finished() && !g_signal && !recorder.failed()) {
-    sim->step();
-    if (++since_record >= every) {
-      recorder.record(*sim);
-      since_record = 0;
-    }
-    progress.update(sim->time(), sim->step_count());
-  }
-  if (since_record > 0 && !g_signal) recorder.record(*sim);
+  run_recorded(
+      *sim, every, [&] { recorder.record(*sim); },
+      [&] { return !g_signal && !recorder.failed(); },
+      [&] { progress.update(sim->time(), sim->step_count()); });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   progress.clear();

@@ -11,25 +11,6 @@
 
 namespace iapf::cli {
 
-bool parse_pairs_mode(const std::string& text, PairsMode& mode) noexcept {
-  if (text == "all")
-    mode = PairsMode::all;
-  else if (text == "linked")
-    mode = PairsMode::linked;
-  else if (text == "none")
-    mode = PairsMode::none;
-  else if (text == "auto")
-    mode = PairsMode::automatic;
-  else
-    return false;
-  return true;
-}
-
-PairsMode resolve(PairsMode mode, std::size_t n) noexcept {
-  if (mode != PairsMode::automatic) return mode;
-  return n <= kAutoAllPairs ? PairsMode::all : PairsMode::linked;
-}
-
 bool Recorder::open(const std::string& dir, PairsMode pairs) {
   pairs_mode_ = pairs;
   const std::filesystem::path d(dir);
@@ -59,104 +40,18 @@ bool Recorder::open(const std::string& dir, PairsMode pairs) {
     if (file->stale_removed()) stale_.push_back(file->temp_path());
     if (!ok) return false;
   }
-  trajectories_.header("t,uav,x,y,z,vx,vy,vz,ux,uy,uz,speed,dist_to_target,barrier");
-  obstacles_.header("t,obstacle,type,x,y,z,vx,vy,vz,radius,height");
-  metrics_.header(
-      "t,max_formation_error,max_velocity_error,min_separation,min_clearance,lyapunov,"
-      "lyapunov_kinetic,lyapunov_consensus,lyapunov_repulsive,lyapunov_inter_uav");
-  pairs_.header(
-      "t,uav_a,uav_b,linked,distance,expected_distance,height_difference,"
-      "expected_height_difference,formation_error,velocity_error");
+  trajectories_.header(header(columns::trajectories));
+  obstacles_.header(header(columns::obstacles));
+  metrics_.header(header(columns::metrics));
+  pairs_.header(header(columns::pairs));
   return true;
 }
 
 void Recorder::record(const Simulator<double>& sim) {
-  const double t = sim.time();
-  const auto& states = sim.states();
-  const auto& outputs = sim.outputs();
-  const auto& uavs = sim.scenario().uavs;
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    const AgentState<double>& s = states[k];
-    const ControlOutput<double>& u = outputs[k];
-    CsvFile& f = trajectories_;
-    f.field(t);
-    f.field(static_cast<long long>(k + 1));
-    for (int i = 0; i < 3; ++i) f.field(s.position[i]);
-    for (int i = 0; i < 3; ++i) f.field(s.velocity[i]);
-    for (int i = 0; i < 3; ++i) f.field(u.acceleration[i]);
-    f.field(s.velocity.norm());
-    f.field((s.position - uavs[k].target).norm());
-    f.field(static_cast<long long>(u.barrier ? 1 : 0));
-    f.end_row();
-  }
-  const auto& tracks = sim.scenario().obstacles;
-  const auto& now = sim.obstacles();
-  for (std::size_t o = 0; o < now.size(); ++o) {
-    if (records_ > 0 && !tracks[o].moving) continue;
-    const Obstacle<double>& b = now[o];
-    CsvFile& f = obstacles_;
-    f.field(t);
-    f.field(static_cast<long long>(o));
-    f.field(to_string(b.shape));
-    for (int i = 0; i < 3; ++i) f.field(b.position[i]);
-    for (int i = 0; i < 3; ++i) f.field(b.velocity[i]);
-    f.field(b.radius);
-    if (b.shape == ObstacleShape::cylinder)
-      f.field(b.height);
-    else
-      f.empty_field();
-    f.end_row();
-  }
-
-  // Metrics: computed by the library (FormationMetrics), written here.
-  const FormationMetrics<double>& fm = sim.metrics();
-  const Span<const AgentState<double>> st(states.data(), states.size());
-  // Without all-pairs scans: the simulator's proximity and broadphase (equal, bit for bit, to
-  // fm.instant(st, obstacles) and fm.lyapunov(st, obstacles); tests/test_simulator.cpp).
-  const InstantMetrics<double> im = fm.instant(st, sim.proximity());
-  const LyapunovTerms<double> v = sim.lyapunov();
-  {
-    CsvFile& f = metrics_;
-    f.field(t);
-    f.field(im.max_formation_error);
-    f.field(im.max_velocity_error);
-    f.field(im.separation.distance);
-    f.field(im.clearance.distance);
-    f.field(v.total());
-    f.field(v.kinetic);
-    f.field(v.consensus);
-    f.field(v.repulsive);
-    f.field(v.inter_uav);
-    f.end_row();
-  }
-  const auto pair_row = [&](std::size_t a, std::size_t b) {
-    const PairMetrics<double> p = fm.pair(a, b, st);
-    CsvFile& f = pairs_;
-    f.field(t);
-    f.field(static_cast<long long>(p.uav_a));
-    f.field(static_cast<long long>(p.uav_b));
-    f.field(static_cast<long long>(p.linked ? 1 : 0));
-    f.field(p.distance);
-    f.field(p.expected_distance);
-    f.field(p.height_difference);
-    f.field(p.expected_height_difference);
-    f.field(p.formation_error);
-    f.field(p.velocity_error);
-    f.end_row();
-  };
-  switch (resolve(pairs_mode_, states.size())) {
-    case PairsMode::all:
-      for (std::size_t a = 0; a < states.size(); ++a)
-        for (std::size_t b = a + 1; b < states.size(); ++b) pair_row(a, b);
-      break;
-    case PairsMode::linked:  // the same rows as `all` with linked = 1, in the same order
-      for (const IndexPair& e : fm.edges())
-        if (e.second < states.size()) pair_row(e.first, e.second);
-      break;
-    case PairsMode::none:
-    case PairsMode::automatic:  // resolved above
-      break;
-  }
+  trajectory_rows(sim, trajectories_);
+  obstacle_rows(sim, records_ == 0, obstacles_);  // static obstacles on the first call only
+  metrics_row(sim, metrics_);  // computed by the library (FormationMetrics), written here
+  pair_rows(sim, pairs_mode_, pairs_);
   ++records_;
 }
 

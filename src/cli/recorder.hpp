@@ -13,26 +13,9 @@
 #include <vector>
 
 #include "csv_writer.hpp"
+#include "rows.hpp"  // PairsMode, the columns and rows of every table
 
 namespace iapf::cli {
-
-
-/// Which UAV pairs pairs.csv gets a row for at every recorded time (--pairs).
-enum class PairsMode {
-  all,        ///< every pair a < b: n(n-1)/2 rows
-  linked,     ///< only the graph edges (a_ab > 0 or a_ba > 0), FormationMetrics::edges()
-  none,       ///< no rows (the file keeps its header)
-  automatic,  ///< all with at most kAutoAllPairs UAVs, else linked
-};
-
-/// The largest swarm for which PairsMode::automatic writes every pair.
-constexpr std::size_t kAutoAllPairs = 16;
-
-/// Parses "all", "linked", "none" or "auto". false: not one of them.
-bool parse_pairs_mode(const std::string& text, PairsMode& mode) noexcept;
-/// PairsMode::automatic resolved for n UAVs (the others unchanged).
-PairsMode resolve(PairsMode mode, std::size_t n) noexcept;
-
 class Recorder {
  public:
   /// Creates every temporary in `dir` (which must exist) and writes the headers. false: error().
