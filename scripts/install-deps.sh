@@ -13,6 +13,7 @@ packages=(
   catch2
   libbenchmark-dev
   python3-venv
+  python3-dev
   python3-jsonschema
   python3-yaml
 )

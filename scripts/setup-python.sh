@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Create the Python environment for tools/plot_run.py and tools/reproduce.py:
-#   .venv/ in the repository root, with the packages of tools/requirements.txt.
+# Create the Python environment for tools/plot_run.py, tools/reproduce.py and the iapf module:
+#   .venv/ in the repository root, with the packages of tools/requirements.txt and
+#   python/requirements.txt (numpy, pandas, Dask, nanobind, ...: docs/python.md).
 # Idempotent: installs only what is missing and prints nothing but the last line when all is in
 # place. The last line of stdout is always the venv's python (use it to run the tools).
 #
@@ -15,7 +16,7 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 venv="$root/.venv"
-req="$root/tools/requirements.txt"
+reqs=("$root/tools/requirements.txt" "$root/python/requirements.txt")
 vpy="$venv/bin/python"
 python="${PYTHON:-python3}"
 log="$(mktemp)"
@@ -29,13 +30,14 @@ fail_install() {  # what failed; the captured output goes to stderr
   exit 77
 }
 
-# Checks, without the network, that every pinned "name==version" of requirements.txt is installed
-# and that matplotlib imports with the headless backend.
+# Checks, without the network, that every pinned "name==version" of the requirements files is
+# installed and that matplotlib imports with the headless backend.
 satisfied() {
-  "$vpy" - "$req" >/dev/null 2>&1 <<'PY'
+  "$vpy" - "${reqs[@]}" >/dev/null 2>&1 <<'PY'
 import re, sys
 from importlib import metadata
-for line in open(sys.argv[1]):
+lines = [line for path in sys.argv[1:] for line in open(path)]
+for line in lines:
     line = line.split("#", 1)[0].strip()
     if not line:
         continue
@@ -89,9 +91,10 @@ fi
 
 # 2. The packages.
 if ! satisfied; then
-  say "installing tools/requirements.txt into $venv"
-  if ! "$vpy" -m pip install --disable-pip-version-check -q -r "$req" >"$log" 2>&1; then
-    fail_install "pip install -r tools/requirements.txt failed (is PyPI reachable?)"
+  say "installing tools/requirements.txt and python/requirements.txt into $venv"
+  if ! "$vpy" -m pip install --disable-pip-version-check -q -r "${reqs[0]}" -r "${reqs[1]}" \
+       >"$log" 2>&1; then
+    fail_install "pip install -r tools/requirements.txt -r python/requirements.txt failed (is PyPI reachable?)"
   fi
   if ! satisfied; then
     "$vpy" -c 'import matplotlib.pyplot' >"$log" 2>&1 || true

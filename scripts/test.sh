@@ -8,7 +8,7 @@
 # Environment: IAPF_CMAKE_ARGS (extra configure arguments, word-split), CTEST_PARALLEL_LEVEL,
 # IAPF_TEST_OPT (the test programs' optimisation flags in the Release build, default -O1; empty:
 # -O3 like everything else),
-# IAPF_SKIP_DEPS=1, IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
+# IAPF_SKIP_DEPS=1, IAPF_TEST_PYTHON=0 (no Python module, no .venv/), IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
 # "-O1 -g1").
 set -euo pipefail
 
@@ -42,6 +42,19 @@ else
   # tests run, and the benchmarks stay -O3 (docs/performance.md, "The test command's time").
   cfg=(-DCMAKE_BUILD_TYPE=Release -DIAPF_SANITIZE=OFF -DIAPF_BUILD_BENCH=ON
        "-DIAPF_TEST_OPT=${IAPF_TEST_OPT--O1}")
+fi
+
+# The Python module (python/, docs/python.md) is built in the same tree, with the .venv/ that
+# scripts/setup-python.sh makes (nanobind, numpy, pandas, Dask): the python.module tests import
+# it from <build>/python. Offline (exit 77), the tree is built without it and they are skipped.
+# Not in the sanitizer build: python3 cannot load an ASan-instrumented module.
+if [[ "$sanitize" == 0 && "${IAPF_TEST_PYTHON:-1}" == 1 ]]; then
+  if venv_python="$(bash scripts/setup-python.sh | tail -n1)"; then
+    cfg+=(-DIAPF_BUILD_PYTHON=ON "-DPython_EXECUTABLE=$venv_python")
+  else
+    echo "test.sh: no Python environment: building without the Python module" >&2
+    cfg+=(-DIAPF_BUILD_PYTHON=OFF)
+  fi
 fi
 
 cmake -S . -B "$build_dir" "${cfg[@]}" -DIAPF_BUILD_TESTS=ON -DIAPF_BUILD_CLI=ON "${extra[@]}"

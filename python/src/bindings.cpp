@@ -1,0 +1,573 @@
+// iapf._core: the nanobind extension behind the Python package `iapf` (python/iapf/).
+//
+// Thin on purpose: the scenario is read by the CLI's loader (src/cli, target iapf_cli_io) with
+// the same diagnostics, a run is recorded through the same row emitters as the CSV files
+// (src/cli/rows.hpp) into columns that become numpy arrays, and summary.json comes from the same
+// summary_json(). The Python layer (python/iapf/__init__.py) turns diagnostics into
+// ScenarioError and columns into pandas DataFrames. Physics: none here.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
+
+#include <Python.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <iapf/sim/simulator.hpp>
+#include <iapf/version.hpp>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "diagnostic.hpp"
+#include "rows.hpp"
+#include "scenario_yaml.hpp"
+#include "summary.hpp"
+#include "summary_json.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+using iapf::cli::Column;
+using iapf::cli::ColumnKind;
+
+// ---- a table as columns --------------------------------------------------------------------
+
+/// A Sink for rows.hpp that keeps every column as a vector of its kind (float64, int64, str).
+/// A field of the wrong kind or a row of the wrong length is a bug in rows.hpp: flagged, and the
+/// run raises instead of returning a shifted table.
+class ColumnTable {
+ public:
+  template <std::size_t N>
+  explicit ColumnTable(const std::array<Column, N>& cols) : cols_(cols.begin(), cols.end()) {
+    for (const Column& c : cols_) {
+      switch (c.kind) {
+        case ColumnKind::real: slot_.push_back(real_.size()), real_.emplace_back(); break;
+        case ColumnKind::integer: slot_.push_back(ints_.size()), ints_.emplace_back(); break;
+        case ColumnKind::text: slot_.push_back(text_.size()), text_.emplace_back(); break;
+      }
+    }
+  }
+  void field(double v) {
+    if (expect(ColumnKind::real)) real_[slot_[col_]].push_back(v);
+    ++col_;
+  }
+  void field(long long v) {
+    if (expect(ColumnKind::integer)) ints_[slot_[col_]].push_back(v);
+    ++col_;
+  }
+  void field(std::string_view v) {
+    if (expect(ColumnKind::text)) text_[slot_[col_]].emplace_back(v);
+    ++col_;
+  }
+  void empty_field() { field(std::numeric_limits<double>::quiet_NaN()); }  // obstacles.height
+  void end_row() {
+    if (col_ != cols_.size()) broken_ = true;
+    col_ = 0;
+    ++rows_;
+  }
+  bool broken() const noexcept { return broken_; }
+  std::size_t rows() const noexcept { return rows_; }
+
+  /// {column name: numpy array (float64, int64) or list of str}, in the CSV's column order. The
+  /// arrays own their data (moved out of this table).
+  nb::dict to_python() {
+    nb::dict d;
+    for (std::size_t c = 0; c < cols_.size(); ++c) {
+      const char* name = cols_[c].name;
+      switch (cols_[c].kind) {
+        case ColumnKind::real: d[name] = to_array(std::move(real_[slot_[c]])); break;
+        case ColumnKind::integer: d[name] = to_array(std::move(ints_[slot_[c]])); break;
+        case ColumnKind::text: d[name] = nb::cast(text_[slot_[c]]); break;
+      }
+    }
+    return d;
+  }
+
+ private:
+  bool expect(ColumnKind k) {
+    if (col_ < cols_.size() && cols_[col_].kind == k) return true;
+    broken_ = true;
+    return false;
+  }
+  template <class T>
+  static nb::object to_array(std::vector<T>&& v) {
+    auto* heap = new std::vector<T>(std::move(v));
+    nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+    const std::size_t shape[1] = {heap->size()};
+    return nb::cast(nb::ndarray<nb::numpy, T, nb::ndim<1>>(heap->data(), 1, shape, owner));
+  }
+
+  std::vector<Column> cols_;
+  std::vector<std::size_t> slot_;
+  std::vector<std::vector<double>> real_;
+  std::vector<std::vector<long long>> ints_;
+  std::vector<std::vector<std::string>> text_;
+  std::size_t col_ = 0, rows_ = 0;
+  bool broken_ = false;
+};
+
+// ---- scenario --------------------------------------------------------------------------------
+
+/// A validated scenario, as load_scenario() returned it (never invalid: load() gives either this
+/// or diagnostics).
+struct PyScenario {
+  iapf::Scenario<double> sc;
+  std::string file;
+};
+
+using DiagnosticTuple = std::tuple<std::string, int, int, std::string, std::string, std::string>;
+
+/// (scenario or None, [(source, line, column, key path, message, formatted)]).
+std::pair<nb::object, std::vector<DiagnosticTuple>> load(
+    const std::string& file,
+    const std::vector<std::tuple<std::string, std::string, std::string, bool>>& overrides) {
+  std::vector<iapf::cli::Override> ov;
+  for (const auto& [path, value, origin, parse] : overrides) ov.push_back({path, value, origin, parse});
+  iapf::cli::LoadResult r;
+  {
+    nb::gil_scoped_release unlocked;  // a 64 MiB scenario takes a while to parse
+    r = iapf::cli::load_scenario(file, ov);
+  }
+  std::vector<DiagnosticTuple> errors;
+  for (const iapf::cli::Diagnostic& d : r.errors)
+    errors.emplace_back(d.where.source, d.where.line, d.where.column, d.path, d.message,
+                        iapf::cli::format(d));
+  if (!errors.empty()) return {nb::none(), std::move(errors)};
+  return {nb::cast(PyScenario{std::move(r.scenario), file}), std::move(errors)};
+}
+
+/// parse_override("KEY.PATH=VALUE") -> (path, value); ValueError with the CLI's message.
+std::pair<std::string, std::string> parse_override(const std::string& text) {
+  iapf::cli::Override o;
+  std::string err;
+  if (!iapf::cli::parse_override(text, o, err)) throw nb::value_error(err.c_str());
+  return {o.path, o.value};
+}
+
+// ---- run -------------------------------------------------------------------------------------
+
+/// Simulates `s` with the CLI's run loop (rows.hpp run_recorded) and returns
+/// {"tables": {name: {column: array}}, "summary_json": str, "records": int, "steps": int,
+///  "check_failures": [str], "wall_seconds": float}. The GIL is released while stepping; it is
+/// taken back every few hundred steps to let a KeyboardInterrupt stop the run.
+nb::dict run(const PyScenario& s, unsigned threads, const std::string& pairs,
+             const std::vector<std::string>& tables, const std::string& file_label) {
+  using namespace iapf::cli;
+  PairsMode mode{};
+  if (!parse_pairs_mode(pairs, mode))
+    throw nb::value_error(("pairs: expected 'all', 'linked', 'none' or 'auto', got '" + pairs + "'")
+                              .c_str());
+  bool want[4] = {false, false, false, false};
+  const char* names[4] = {"trajectories", "obstacles", "metrics", "pairs"};
+  for (const std::string& t : tables) {
+    bool known = false;
+    for (int k = 0; k < 4; ++k)
+      if (t == names[k]) want[k] = known = true;
+    if (!known)
+      throw nb::value_error(("tables: unknown table '" + t +
+                             "' (expected trajectories, obstacles, metrics or pairs)")
+                                .c_str());
+  }
+  iapf::SimulatorOptions options;
+  options.threads = threads;
+  std::unique_ptr<iapf::Simulator<double>> sim;
+  {
+    nb::gil_scoped_release unlocked;
+    sim = std::make_unique<iapf::Simulator<double>>(s.sc, options);  // valid: load() checked it
+  }
+  ColumnTable traj(columns::trajectories), obst(columns::obstacles), metr(columns::metrics),
+      pair(columns::pairs);
+  std::size_t records = 0;
+  bool interrupted = false;
+  double wall = 0;
+  {
+    nb::gil_scoped_release unlocked;
+    const std::size_t every = record_every(sim->scenario());
+    std::size_t since_check = 0;
+    const auto start = std::chrono::steady_clock::now();
+    run_recorded(
+        *sim, every,
+        [&] {
+          if (want[0]) trajectory_rows(*sim, traj);
+          if (want[1]) obstacle_rows(*sim, records == 0, obst);
+          if (want[2]) metrics_row(*sim, metr);
+          if (want[3]) pair_rows(*sim, mode, pair);
+          ++records;
+        },
+        [&] {
+          if (++since_check < 256) return true;
+          since_check = 0;
+          nb::gil_scoped_acquire locked;
+          interrupted = PyErr_CheckSignals() != 0;
+          return !interrupted;
+        },
+        [] {});
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  if (interrupted) throw nb::python_error();  // KeyboardInterrupt, as raised by the handler
+  for (ColumnTable* t : {&traj, &obst, &metr, &pair})
+    if (t->broken()) throw std::logic_error("iapf._core: a table's row does not match its columns");
+  nb::dict out, tabs;
+  ColumnTable* all[4] = {&traj, &obst, &metr, &pair};
+  for (int k = 0; k < 4; ++k)
+    if (want[k]) tabs[names[k]] = all[k]->to_python();
+  out["tables"] = tabs;
+  out["summary_json"] = summary_json(*sim, file_label);
+  out["records"] = records;
+  out["steps"] = sim->step_count();
+  out["check_failures"] = check_failures(*sim);
+  out["wall_seconds"] = wall;
+  return out;
+}
+
+// ---- controller ------------------------------------------------------------------------------
+
+// ControllerParams<double> -> <float>, member by member. Structured bindings name every member:
+// a member added to one of these structs is a compile error here, not a silently lost setting.
+template <class T, class S>
+iapf::ConsensusGains<T> cast(const iapf::ConsensusGains<S>& p) {
+  const auto& [a, b, c] = p;
+  return {T(a), T(b), T(c)};
+}
+template <class T, class S>
+iapf::AttractiveParams<T> cast(const iapf::AttractiveParams<S>& p) {
+  const auto& [a] = p;
+  return {T(a)};
+}
+template <class T, class S>
+iapf::RepulsiveParams<T> cast(const iapf::RepulsiveParams<S>& p) {
+  const auto& [a, b, c, d] = p;
+  return {T(a), T(b), T(c), d};
+}
+template <class T, class S>
+iapf::InterUavParams<T> cast(const iapf::InterUavParams<S>& p) {
+  const auto& [a, b, c, d] = p;
+  return {T(a), T(b), c, d};
+}
+template <class T, class S>
+iapf::ClassicApfParams<T> cast(const iapf::ClassicApfParams<S>& p) {
+  const auto& [a, b, c] = p;
+  return {T(a), T(b), T(c)};
+}
+template <class T, class S>
+iapf::RobustParams<T> cast(const iapf::RobustParams<S>& p) {
+  const auto& [a, b, c, d, e, f, g, h, i, j, k, l, m, n, o, q, r] = p;
+  return {T(a), T(b), T(c), T(d), T(e), T(f), T(g), T(h), T(i),
+          T(j), T(k), T(l), T(m), T(n), T(o), T(q), T(r)};
+}
+template <class T, class S>
+iapf::FieldScales<T> cast(const iapf::FieldScales<S>& p) {
+  const auto& [a, b, c, d] = p;
+  return {T(a), T(b), T(c), T(d)};
+}
+template <class T, class S>
+iapf::ControllerParams<T> cast(const iapf::ControllerParams<S>& p) {
+  const auto& [alg, gains, att, rep, inter, classic, robust, scales, surface, uw, ud, damping,
+               max_acc, timeout, future, extrapolate] = p;
+  return {alg,      cast<T>(gains),   cast<T>(att),    cast<T>(rep), cast<T>(inter),
+          cast<T>(classic), cast<T>(robust), cast<T>(scales), surface, T(uw),
+          T(ud),    T(damping),       T(max_acc),      T(timeout),   T(future),
+          extrapolate};
+}
+template <class T, class S>
+iapf::UavSetup<T> cast(const iapf::UavSetup<S>& u) {
+  iapf::UavSetup<T> o;
+  o.id = u.id;
+  o.target = u.target.template cast<T>();
+  o.formation_offset = u.formation_offset.template cast<T>();
+  o.expected_velocity = u.expected_velocity.template cast<T>();
+  for (const iapf::Link<S>& l : u.links) o.links.push_back({l.neighbour, T(l.weight), T(l.expected_distance)});
+  return o;
+}
+
+template <class S>
+using In1 = nb::ndarray<const S, nb::shape<6>, nb::device::cpu>;
+template <class S>
+using In2 = nb::ndarray<const S, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+template <class S>
+using Out3 = nb::ndarray<S, nb::shape<3>, nb::c_contig, nb::device::cpu>;
+
+constexpr std::size_t kMessageColumns = 14;  // sender, stamp, x y z, vx vy vz, ox oy oz, evx evy evz
+constexpr std::size_t kSensedColumns = 8;    // id, x y z, vx vy vz, velocity_known
+constexpr std::size_t kObstacleColumns = 10;  // shape, x y z, radius, height, vx vy vz, (unused)
+
+/// One UAV's controller for Python: the simulator's controller type (the scenario's distance
+/// backend), its robust-algorithm memory, and input buffers that grow once and are then reused.
+template <class S>
+class PyController {
+ public:
+  PyController(const PyScenario& s, int uav)
+      : ctl_(make(s, uav)) {}
+
+  /// Fills the input from the arrays and steps. Not allocating once the buffers are large enough.
+  const iapf::ControlOutput<S>& step(S t, const In1<S>& state, const In2<S>* messages,
+                                     const In2<S>* sensed, const In2<S>* obstacles) {
+    fill(t, state, messages, sensed, obstacles);
+    last_ = ctl_.step(in_, memory_);
+    return last_;
+  }
+
+  nb::object step_py(S t, In1<S> state, std::optional<In2<S>> messages,
+                     std::optional<In2<S>> sensed, std::optional<In2<S>> obstacles,
+                     std::optional<Out3<S>> out) {
+    const iapf::ControlOutput<S>& o =
+        step(t, state, messages ? &*messages : nullptr, sensed ? &*sensed : nullptr,
+             obstacles ? &*obstacles : nullptr);
+    if (out) {  // written in place; returning it would wrap it anew (an allocation)
+      S* p = out->data();
+      for (int i = 0; i < 3; ++i) p[i] = o.acceleration[i];
+      return nb::none();
+    }
+    S* heap = new S[3]{o.acceleration[0], o.acceleration[1], o.acceleration[2]};
+    nb::capsule owner(heap, [](void* p) noexcept { delete[] static_cast<S*>(p); });
+    return nb::cast(nb::ndarray<nb::numpy, S, nb::shape<3>>(heap, {3}, owner));
+  }
+
+  /// Seconds per step of `n` C++ steps on one converted input: the reference the Python call's
+  /// overhead is measured against (bench/python_step.py).
+  double time_steps(S t, In1<S> state, std::optional<In2<S>> messages,
+                    std::optional<In2<S>> sensed, std::optional<In2<S>> obstacles,
+                    std::size_t n) {
+    fill(t, state, messages ? &*messages : nullptr, sensed ? &*sensed : nullptr,
+         obstacles ? &*obstacles : nullptr);
+    nb::gil_scoped_release unlocked;
+    S sink = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < n; ++k) {
+      last_ = ctl_.step(in_, memory_);
+      sink += last_.acceleration[0];
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    volatile S keep = sink;
+    (void)keep;
+    return n ? s / static_cast<double>(n) : 0.0;
+  }
+
+  nb::dict last_output() const {
+    const auto v = [](const iapf::Vec3<S>& x) {
+      S* heap = new S[3]{x[0], x[1], x[2]};
+      nb::capsule owner(heap, [](void* p) noexcept { delete[] static_cast<S*>(p); });
+      return nb::cast(nb::ndarray<nb::numpy, S, nb::shape<3>>(heap, {3}, owner));
+    };
+    nb::dict d;
+    d["acceleration"] = v(last_.acceleration);
+    d["consensus"] = v(last_.consensus);
+    d["attractive"] = v(last_.attractive);
+    d["repulsive"] = v(last_.repulsive);
+    d["inter_uav"] = v(last_.inter_uav);
+    d["barrier"] = last_.barrier;
+    d["invalid_state"] = last_.invalid_state;
+    d["isolated"] = last_.isolated;
+    d["messages_used"] = last_.messages_used;
+    d["messages_ignored"] = last_.messages_ignored;
+    d["messages_unlinked"] = last_.messages_unlinked;
+    d["messages_invalid"] = last_.messages_invalid;
+    d["messages_stale"] = last_.messages_stale;
+    d["messages_future"] = last_.messages_future;
+    d["messages_duplicate"] = last_.messages_duplicate;
+    return d;
+  }
+
+  void reset() { memory_ = iapf::EscapeMemory<S>(); }
+  int id() const { return ctl_.setup().id; }
+  std::vector<int> neighbours() const {
+    std::vector<int> ids;
+    for (const auto& l : ctl_.setup().links) ids.push_back(l.neighbour);
+    return ids;
+  }
+  std::string algorithm() const { return iapf::to_string(ctl_.params().algorithm); }
+  double max_acceleration() const { return double(iapf::effective_max_acceleration(ctl_.params())); }
+
+ private:
+  static iapf::SimController<S> make(const PyScenario& s, int uav) {
+    const std::size_t n = s.sc.size();
+    if (uav < 1 || static_cast<std::size_t>(uav) > n)
+      throw nb::index_error(("uav: expected a UAV id from 1 to " + std::to_string(n) + ", got " +
+                             std::to_string(uav))
+                                .c_str());
+    const iapf::UavSetup<double> setup = iapf::make_setup(s.sc, static_cast<std::size_t>(uav - 1));
+    return iapf::SimController<S>(cast<S>(s.sc.controller), cast<S>(setup),
+                                  iapf::SelectableDistance{s.sc.distance_backend});
+  }
+
+  static void check_columns(const In2<S>& a, std::size_t want, const char* what) {
+    if (a.shape(1) != want)
+      throw nb::value_error((std::string(what) + ": expected an array of shape (k, " +
+                             std::to_string(want) + "), got (" + std::to_string(a.shape(0)) +
+                             ", " + std::to_string(a.shape(1)) + ")")
+                                .c_str());
+  }
+
+  void fill(S t, const In1<S>& state, const In2<S>* messages, const In2<S>* sensed,
+            const In2<S>* obstacles) {
+    const auto v3 = [](const S* p) { return iapf::Vec3<S>(p[0], p[1], p[2]); };
+    const auto x = state.view();
+    in_.time = t;
+    in_.self.position = iapf::Vec3<S>(x(0), x(1), x(2));
+    in_.self.velocity = iapf::Vec3<S>(x(3), x(4), x(5));
+    inbox_.clear();
+    if (messages && messages->shape(0) > 0) {
+      check_columns(*messages, kMessageColumns, "messages");
+      const S* p = messages->data();
+      for (std::size_t r = 0; r < messages->shape(0); ++r, p += kMessageColumns) {
+        iapf::NeighbourMessage<S> m;
+        m.sender = static_cast<int>(p[0]);
+        m.stamp = p[1];
+        m.state.position = v3(p + 2);
+        m.state.velocity = v3(p + 5);
+        m.formation_offset = v3(p + 8);
+        m.expected_velocity = v3(p + 11);
+        inbox_.push_back(m);
+      }
+    }
+    sensed_.clear();
+    if (sensed && sensed->shape(0) > 0) {
+      check_columns(*sensed, kSensedColumns, "sensed");
+      const S* p = sensed->data();
+      for (std::size_t r = 0; r < sensed->shape(0); ++r, p += kSensedColumns)
+        sensed_.push_back({static_cast<int>(p[0]), v3(p + 1), v3(p + 4), p[7] != S(0)});
+    }
+    obstacles_.clear();
+    if (obstacles && obstacles->shape(0) > 0) {
+      check_columns(*obstacles, kObstacleColumns, "obstacles");
+      const S* p = obstacles->data();
+      for (std::size_t r = 0; r < obstacles->shape(0); ++r, p += kObstacleColumns) {
+        const int shape = static_cast<int>(p[0]);
+        if (!(p[0] == S(0) || p[0] == S(1) || p[0] == S(2)))
+          throw nb::value_error(("obstacles[" + std::to_string(r) +
+                                 "][0]: expected a shape code 0 (sphere), 1 (cylinder) or 2 "
+                                 "(hemisphere)")
+                                    .c_str());
+        iapf::Obstacle<S> o;
+        o.shape = static_cast<iapf::ObstacleShape>(shape);
+        o.position = v3(p + 1);
+        o.radius = p[4];
+        o.height = p[5];
+        o.velocity = v3(p + 6);
+        obstacles_.push_back(o);
+      }
+    }
+    in_.messages = iapf::Span<const iapf::NeighbourMessage<S>>(inbox_.data(), inbox_.size());
+    in_.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(sensed_.data(), sensed_.size());
+    in_.obstacles = iapf::Span<const iapf::Obstacle<S>>(obstacles_.data(), obstacles_.size());
+  }
+
+  iapf::SimController<S> ctl_;
+  iapf::EscapeMemory<S> memory_;
+  iapf::ControlInput<S> in_;
+  iapf::ControlOutput<S> last_;
+  std::vector<iapf::NeighbourMessage<S>> inbox_;
+  std::vector<iapf::SensedUav<S>> sensed_;
+  std::vector<iapf::Obstacle<S>> obstacles_;
+};
+
+template <class S>
+void bind_controller(nb::module_& m, const char* name, const char* dtype) {
+  using C = PyController<S>;
+  const std::string doc =
+      std::string("One UAV's on-board controller in ") + dtype +
+      " (iapf::Controller, the scenario's algorithm, parameters and distance backend).\n\n"
+      "Built from a validated Scenario and a UAV id (1-based). step() takes numpy arrays of " +
+      dtype + "; other dtypes are converted (a copy).";
+  nb::class_<C>(m, name, doc.c_str())
+      .def(nb::init<const PyScenario&, int>(), "scenario"_a, "uav"_a,
+           "The controller of UAV `uav` (1-based id) of `scenario`.")
+      .def("step", &C::step_py, "t"_a, "state"_a, "messages"_a.none() = nb::none(),
+           "sensed"_a.none() = nb::none(), "obstacles"_a.none() = nb::none(),
+           "out"_a.none() = nb::none(),
+           "One control step (Eq. 27, or the scenario's algorithm): returns u [m/s^2], shape (3,).\n\n"
+           "t: the UAV's time [s]. state: [x, y, z, vx, vy, vz].\n"
+           "messages: (k, 14) rows [sender id, stamp, x, y, z, vx, vy, vz, ox, oy, oz, evx, evy, "
+           "evz] (the neighbour's state, formation offset and expected velocity).\n"
+           "sensed: (m, 8) rows [id, x, y, z, vx, vy, vz, velocity_known].\n"
+           "obstacles: (o, 10) rows [shape (0 sphere, 1 cylinder, 2 hemisphere), x, y, z, "
+           "radius, height, vx, vy, vz, 0].\n"
+           "out: an optional array of shape (3,) and the controller's dtype to write u into; "
+           "step() then returns None (no allocation).")
+      .def("time_steps", &C::time_steps, "t"_a, "state"_a, "messages"_a.none() = nb::none(),
+           "sensed"_a.none() = nb::none(), "obstacles"_a.none() = nb::none(), "n"_a = 100000,
+           "Seconds per step of n steps of the same input inside C++ (the benchmark's "
+           "reference for the Python call overhead).")
+      .def("last_output", &C::last_output,
+           "The last step's ControlOutput as a dict: acceleration, consensus, attractive, "
+           "repulsive, inter_uav (arrays), barrier, isolated, invalid_state and the message "
+           "counts.")
+      .def("reset", &C::reset, "Forgets the robust algorithm's escape memory.")
+      .def_prop_ro("id", &C::id, "The UAV id (1-based).")
+      .def_prop_ro("neighbours", &C::neighbours, "Ids of the UAVs it receives from (a_ij > 0).")
+      .def_prop_ro("algorithm", &C::algorithm, "The algorithm's name (A1..A4 or robust).")
+      .def_prop_ro("max_acceleration", &C::max_acceleration,
+                   "The output's magnitude limit [m/s^2].");
+}
+
+}  // namespace
+
+NB_MODULE(_core, m) {
+  m.doc() = "iapf's C++ core: scenario loading (the CLI's loader), simulation, controllers.";
+  m.attr("__version__") = IAPF_VERSION_STRING;
+  m.attr("MESSAGE_COLUMNS") = kMessageColumns;
+  m.attr("SENSED_COLUMNS") = kSensedColumns;
+  m.attr("OBSTACLE_COLUMNS") = kObstacleColumns;
+
+  nb::class_<PyScenario>(m, "Scenario", "A validated scenario (from load()).")
+      .def_prop_ro("name", [](const PyScenario& s) { return s.sc.name; }, "Its `name`.")
+      .def_prop_ro("file", [](const PyScenario& s) { return s.file; }, "The file it was read from.")
+      .def_prop_ro("uav_count", [](const PyScenario& s) { return s.sc.size(); }, "Number of UAVs.")
+      .def_prop_ro("obstacle_count", [](const PyScenario& s) { return s.sc.obstacles.size(); },
+                   "Number of obstacles.")
+      .def_prop_ro("dt", [](const PyScenario& s) { return s.sc.dt; }, "time.dt [s].")
+      .def_prop_ro("duration", [](const PyScenario& s) { return s.sc.duration; },
+                   "time.duration [s].")
+      .def_prop_ro("record_interval", [](const PyScenario& s) { return s.sc.record_interval; },
+                   "time.record_interval [s].")
+      .def_prop_ro("algorithm",
+                   [](const PyScenario& s) { return std::string(iapf::to_string(s.sc.controller.algorithm)); },
+                   "The algorithm (A1, A2, A3, A4 or robust).");
+
+  m.def("uavs", [](const PyScenario& s) {
+        const auto v = [](const iapf::Vec3<double>& x) {
+          double* heap = new double[3]{x[0], x[1], x[2]};
+          nb::capsule owner(heap, [](void* p) noexcept { delete[] static_cast<double*>(p); });
+          return nb::cast(nb::ndarray<nb::numpy, double, nb::shape<3>>(heap, {3}, owner));
+        };
+        nb::list out;
+        for (std::size_t k = 0; k < s.sc.size(); ++k) {
+          const iapf::UavSpec<double>& u = s.sc.uavs[k];
+          nb::dict d;
+          d["id"] = k + 1;
+          d["position"] = v(u.start.position);
+          d["velocity"] = v(u.start.velocity);
+          d["target"] = v(u.target);
+          d["formation_offset"] = v(u.formation_offset);
+          d["expected_velocity"] = v(u.expected_velocity);
+          out.append(d);
+        }
+        return out;
+      }, "scenario"_a,
+        "Every UAV's id, start position and velocity, target, formation offset and expected "
+        "velocity (numpy arrays).");
+  m.def("load", &load, "file"_a, "overrides"_a,
+        "Reads, overrides, converts and validates like iapf_sim. Returns (Scenario, []) or "
+        "(None, [(source, line, column, key_path, message, formatted), ...]).");
+  m.def("parse_override", &parse_override, "text"_a,
+        "Parses 'KEY.PATH=VALUE' as iapf_sim --set does: (path, value); ValueError otherwise.");
+  m.def("run", &run, "scenario"_a, "threads"_a, "pairs"_a, "tables"_a, "file_label"_a,
+        "Simulates with the CLI's run loop, the GIL released; returns the tables as columns, "
+        "summary.json's text, the counts and the --check failures.");
+
+  bind_controller<double>(m, "Controller64", "float64");
+  bind_controller<float>(m, "Controller32", "float32");
+}
