@@ -44,6 +44,7 @@ import logging
 import math
 import os
 import random
+import re
 import sys
 import time
 from dataclasses import dataclass, field
@@ -256,10 +257,10 @@ def load_spec(path: str | os.PathLike, out: str | None = None) -> Spec:
     file = str(path)
 
     def where(key: str, message: str) -> SpecError:
-        k = key
+        k = key  # the line of the key, else of its nearest ancestor in the file
         while k and k not in lines:
-            k = k.rsplit(".", 1)[0] if "." in k else ""
-        return SpecError(file, lines.get(k) or lines.get(key.split(".")[0]), key, message)
+            k = re.sub(r"(\[\d+\]|\.[^.\[]*)$", "", k) if re.search(r"[.\[]", k) else ""
+        return SpecError(file, lines.get(k) or 1, key, message)
 
     if not isinstance(data, dict):
         raise SpecError(file, 1, "", f"expected a map of sweep settings ({', '.join(SPEC_KEYS)}),"
@@ -407,10 +408,17 @@ def load_spec(path: str | os.PathLike, out: str | None = None) -> Spec:
                 load_scenario(sc_file, dict(overrides), algorithm=alg)
             except ScenarioError as e:
                 sample_keys = (data.get("sample") or {}).get("keys") or {}
-                origin = (f"grid.{e.path}" if e.path in grid else
-                          f"sample.keys.{e.path}" if e.path in sample_keys else
-                          f"set.{e.path}" if e.path in fixed else
-                          "seed_keys" if e.path in seed_keys else "scenario")
+                def owner(keys):  # the spec key that set the value the error is about
+                    return next((k for k in keys if k == e.path or k.startswith(e.path + ".")
+                                 or k.startswith(e.path + "[") or e.path.startswith(k + ".")
+                                 or e.path.startswith(k + "[")), None)
+                origin = "scenario"
+                for section, keys in (("grid", grid), ("sample.keys", sample_keys),
+                                      ("set", fixed), ("seed_keys", seed_keys)):
+                    k = owner(keys)
+                    if k is not None:
+                        origin = "seed_keys" if section == "seed_keys" else f"{section}.{k}"
+                        break
                 shown = ", ".join(f"{k}={v!r}" for k, v in params.items()) or "no swept value"
                 more = f" (and {len(e.errors) - 1} more)" if len(e.errors) > 1 else ""
                 raise where(origin, f"the run with {shown}"
@@ -476,6 +484,11 @@ def run_task(task: Task) -> dict[str, Any]:
         row["status"] = "error"
         row["error"] = f"{type(e).__name__}: {e}"[:2000]
     row["wall_seconds"] = time.perf_counter() - t0
+    try:
+        from dask.distributed import get_worker
+        row["worker"] = get_worker().address
+    except (ImportError, ValueError):
+        row["worker"] = None  # called outside a Dask worker
     return row
 
 
@@ -578,8 +591,10 @@ def _client(scheduler: str | None, workers: int):
 
 def run_sweep(spec: Spec, *, scheduler: str | None = None, workers: int | None = None,
               batch: int | None = None, fresh: bool = False, progress: bool | None = None,
-              log=sys.stderr) -> dict[str, int]:
-    """Runs the spec's tasks that have not finished yet; returns {"ran", "skipped", "failed"}."""
+              log=None) -> dict[str, int]:
+    """Runs the spec's tasks that have not finished yet; returns {"ran", "skipped", "failed"}.
+    log: where the messages and the progress bar go (default sys.stderr)."""
+    log = log or sys.stderr
     from dask.distributed import as_completed
     out = spec.out
     out.mkdir(parents=True, exist_ok=True)
