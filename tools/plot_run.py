@@ -121,9 +121,24 @@ class Run:
         except (OSError, ValueError) as e:
             raise InputError(f"cannot read {p('summary.json')}: {e}") from None
 
-        rows = read_csv(p("trajectories.csv"))
+        self._load(read_csv(p("trajectories.csv")), read_csv(p("obstacles.csv")),
+                   read_csv(p("metrics.csv")), read_csv(p("pairs.csv")),
+                   p("trajectories.csv"))
+
+    @classmethod
+    def from_rows(cls, name, summary, trajectories, obstacles, metrics, pairs):
+        """A run from its tables as rows (dicts of column -> value, numbers or CSV text), e.g.
+        from the Python module: iapf.RunResult.table(...).to_dict("records")
+        (tools/python_figures.py)."""
+        run = cls.__new__(cls)
+        run.dir = name
+        run.summary = summary
+        run._load(trajectories, obstacles, metrics, pairs, f"{name}: trajectories")
+        return run
+
+    def _load(self, rows, orows, mrows, prows, traj_name):
         if not rows:
-            raise InputError(f"{p('trajectories.csv')} has no rows")
+            raise InputError(f"{traj_name} has no rows")
         self.traj = {}
         by_uav = {}
         for r in rows:
@@ -135,7 +150,6 @@ class Run:
 
         self.static, self.moving = [], {}
         counts = {}
-        orows = read_csv(p("obstacles.csv"))
         for r in orows:
             counts[r["obstacle"]] = counts.get(r["obstacle"], 0) + 1
         for r in orows:
@@ -150,14 +164,13 @@ class Run:
         for k in self.moving:
             self.moving[k].sort(key=lambda o: o["t"])
 
-        mrows = read_csv(p("metrics.csv"))
         self.metrics = {k: np.array([_float(r[k]) for r in mrows]) for k in COLUMNS["metrics.csv"]}
 
         self.pairs = {}
-        for r in read_csv(p("pairs.csv")):
+        for r in prows:
             key = (int(r["uav_a"]), int(r["uav_b"]))
-            d = self.pairs.setdefault(key, {"linked": r["linked"].strip() in ("1", "true", "True"),
-                                            "rows": []})
+            linked = str(r["linked"]).strip() in ("1", "true", "True")
+            d = self.pairs.setdefault(key, {"linked": linked, "rows": []})
             d["rows"].append(r)
         for key, d in self.pairs.items():
             rs = d.pop("rows")

@@ -307,6 +307,9 @@ class Controller:
       sensed     (m, 8): SENSED_COLUMNS, one row per UAV sensed on board
       obstacles  (o, 10): OBSTACLE_COLUMNS (shape codes: OBSTACLE_SHAPES)
       out        optional array (3,) of the controller's dtype: u is written there, None returned
+    step_buffers(t, messages=0, sensed=0, obstacles=0) -> u: the same on buffers the controller
+    owns (reserve(k, m, o), then write into .state, .messages[:k], .sensed[:m], .obstacles[:o]):
+    no conversion and no allocation; returns .u, the same array every call.
     Arrays of the controller's dtype (and C order) are used without a copy. The robust
     algorithm keeps its escape memory between steps (reset() clears it), as on board.
     """
@@ -320,8 +323,22 @@ class Controller:
         else:
             raise TypeError(f"dtype: expected float64 or float32, got {dt}")
         self.dtype = dt
-        #: The bound step method of the C++ object: the cheapest call (docs/python.md).
+        #: step(t, state, messages=None, sensed=None, obstacles=None, out=None): the C++ object's
+        #: bound method (no Python layer in between).
         self.step = self._c.step
+        #: step_buffers(t, messages=0, sensed=0, obstacles=0): step() on the in-place buffers
+        #: (state, messages, sensed, obstacles; u written into `u`): the fastest call.
+        self.step_buffers = self._c.step_buffers
+
+    def reserve(self, messages: int = 0, sensed: int = 0, obstacles: int = 0) -> None:
+        """Allocates the in-place buffers for up to this many rows (see step_buffers)."""
+        self._c.reserve(messages, sensed, obstacles)
+
+    state = property(lambda self: self._c.state, doc="In-place buffer (6,): x, y, z, vx, vy, vz.")
+    u = property(lambda self: self._c.u, doc="In-place buffer (3,) that step_buffers() fills.")
+    messages = property(lambda self: self._c.messages, doc="In-place buffer (k, 14).")
+    sensed = property(lambda self: self._c.sensed, doc="In-place buffer (m, 8).")
+    obstacles = property(lambda self: self._c.obstacles, doc="In-place buffer (o, 10).")
 
     def last_output(self) -> dict:
         """The last step's parts (consensus, attractive, repulsive, inter_uav), flags and

@@ -592,7 +592,9 @@ def _client(scheduler: str | None, workers: int):
 def run_sweep(spec: Spec, *, scheduler: str | None = None, workers: int | None = None,
               batch: int | None = None, fresh: bool = False, progress: bool | None = None,
               log=None) -> dict[str, int]:
-    """Runs the spec's tasks that have not finished yet; returns {"ran", "skipped", "failed"}.
+    """Runs the spec's tasks that have not finished yet; returns the counts {"ran", "skipped",
+    "failed", "workers"} and the seconds to start the cluster and to compute (submit to last
+    result: "start_seconds", "compute_seconds").
     log: where the messages and the progress bar go (default sys.stderr)."""
     log = log or sys.stderr
     from dask.distributed import as_completed
@@ -608,15 +610,20 @@ def run_sweep(spec: Spec, *, scheduler: str | None = None, workers: int | None =
     finished = set(done.loc[done["status"] == "ok", "run_id"]) if len(done) else set()
     todo = [t for t in spec.tasks if t.run_id not in finished]
     skipped = len(spec.tasks) - len(todo)
-    stats = {"ran": 0, "skipped": skipped, "failed": 0}
+    stats = {"ran": 0, "skipped": skipped, "failed": 0, "workers": 0, "start_seconds": 0.0,
+             "compute_seconds": 0.0}
     print(f"iapf.sweep: {len(spec.tasks)} runs, {skipped} already finished, {len(todo)} to run; "
           f"results in {out}", file=log)
     writer = _Writer(out)
     if todo:
         workers = workers or os.cpu_count() or 1
+        t_start = time.perf_counter()
         client, cluster = _client(scheduler, workers)
         try:
             n_workers = len(client.scheduler_info()["workers"]) or workers
+            stats["workers"] = n_workers
+            t_compute = time.perf_counter()
+            stats["start_seconds"] = t_compute - t_start
             size = batch or max(1, min(16, len(todo) // (n_workers * 8)))
             chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
             futures = client.map(run_batch, chunks, pure=False)
@@ -635,6 +642,7 @@ def run_sweep(spec: Spec, *, scheduler: str | None = None, workers: int | None =
                     bar.set_postfix(failed=stats["failed"], refresh=False)
             finally:
                 bar.close()
+            stats["compute_seconds"] = time.perf_counter() - t_compute
         finally:
             client.close()
             if cluster is not None:

@@ -26,6 +26,7 @@
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -413,57 +414,122 @@ class PyController {
 
   void fill(S t, const In1<S>& state, const In2<S>* messages, const In2<S>* sensed,
             const In2<S>* obstacles) {
-    const auto v3 = [](const S* p) { return iapf::Vec3<S>(p[0], p[1], p[2]); };
     const auto x = state.view();
+    const S st[6] = {x(0), x(1), x(2), x(3), x(4), x(5)};
+    const auto rows = [](const In2<S>* a, std::size_t want, const char* what) -> std::size_t {
+      if (!a || a->shape(0) == 0) return 0;
+      check_columns(*a, want, what);
+      return a->shape(0);
+    };
+    const std::size_t k = rows(messages, kMessageColumns, "messages");
+    const std::size_t m = rows(sensed, kSensedColumns, "sensed");
+    const std::size_t o = rows(obstacles, kObstacleColumns, "obstacles");
+    fill_raw(t, st, k ? messages->data() : nullptr, k, m ? sensed->data() : nullptr, m,
+             o ? obstacles->data() : nullptr, o);
+  }
+
+  /// The input from row-major buffers (the layouts of step()'s arrays).
+  void fill_raw(S t, const S* state, const S* messages, std::size_t k, const S* sensed,
+                std::size_t m, const S* obstacles, std::size_t o) {
+    const auto v3 = [](const S* p) { return iapf::Vec3<S>(p[0], p[1], p[2]); };
     in_.time = t;
-    in_.self.position = iapf::Vec3<S>(x(0), x(1), x(2));
-    in_.self.velocity = iapf::Vec3<S>(x(3), x(4), x(5));
+    in_.self.position = v3(state);
+    in_.self.velocity = v3(state + 3);
     inbox_.clear();
-    if (messages && messages->shape(0) > 0) {
-      check_columns(*messages, kMessageColumns, "messages");
-      const S* p = messages->data();
-      for (std::size_t r = 0; r < messages->shape(0); ++r, p += kMessageColumns) {
-        iapf::NeighbourMessage<S> m;
-        m.sender = static_cast<int>(p[0]);
-        m.stamp = p[1];
-        m.state.position = v3(p + 2);
-        m.state.velocity = v3(p + 5);
-        m.formation_offset = v3(p + 8);
-        m.expected_velocity = v3(p + 11);
-        inbox_.push_back(m);
-      }
+    const S* p = messages;
+    for (std::size_t r = 0; r < k; ++r, p += kMessageColumns) {
+      iapf::NeighbourMessage<S> msg;
+      msg.sender = static_cast<int>(p[0]);
+      msg.stamp = p[1];
+      msg.state.position = v3(p + 2);
+      msg.state.velocity = v3(p + 5);
+      msg.formation_offset = v3(p + 8);
+      msg.expected_velocity = v3(p + 11);
+      inbox_.push_back(msg);
     }
     sensed_.clear();
-    if (sensed && sensed->shape(0) > 0) {
-      check_columns(*sensed, kSensedColumns, "sensed");
-      const S* p = sensed->data();
-      for (std::size_t r = 0; r < sensed->shape(0); ++r, p += kSensedColumns)
-        sensed_.push_back({static_cast<int>(p[0]), v3(p + 1), v3(p + 4), p[7] != S(0)});
-    }
+    p = sensed;
+    for (std::size_t r = 0; r < m; ++r, p += kSensedColumns)
+      sensed_.push_back({static_cast<int>(p[0]), v3(p + 1), v3(p + 4), p[7] != S(0)});
     obstacles_.clear();
-    if (obstacles && obstacles->shape(0) > 0) {
-      check_columns(*obstacles, kObstacleColumns, "obstacles");
-      const S* p = obstacles->data();
-      for (std::size_t r = 0; r < obstacles->shape(0); ++r, p += kObstacleColumns) {
-        const int shape = static_cast<int>(p[0]);
-        if (!(p[0] == S(0) || p[0] == S(1) || p[0] == S(2)))
-          throw nb::value_error(("obstacles[" + std::to_string(r) +
-                                 "][0]: expected a shape code 0 (sphere), 1 (cylinder) or 2 "
-                                 "(hemisphere)")
-                                    .c_str());
-        iapf::Obstacle<S> o;
-        o.shape = static_cast<iapf::ObstacleShape>(shape);
-        o.position = v3(p + 1);
-        o.radius = p[4];
-        o.height = p[5];
-        o.velocity = v3(p + 6);
-        obstacles_.push_back(o);
-      }
+    p = obstacles;
+    for (std::size_t r = 0; r < o; ++r, p += kObstacleColumns) {
+      if (!(p[0] == S(0) || p[0] == S(1) || p[0] == S(2)))
+        throw nb::value_error(("obstacles[" + std::to_string(r) +
+                               "][0]: expected a shape code 0 (sphere), 1 (cylinder) or 2 "
+                               "(hemisphere)")
+                                  .c_str());
+      iapf::Obstacle<S> ob;
+      ob.shape = static_cast<iapf::ObstacleShape>(static_cast<int>(p[0]));
+      ob.position = v3(p + 1);
+      ob.radius = p[4];
+      ob.height = p[5];
+      ob.velocity = v3(p + 6);
+      obstacles_.push_back(ob);
     }
     in_.messages = iapf::Span<const iapf::NeighbourMessage<S>>(inbox_.data(), inbox_.size());
     in_.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(sensed_.data(), sensed_.size());
     in_.obstacles = iapf::Span<const iapf::Obstacle<S>>(obstacles_.data(), obstacles_.size());
   }
+
+  /// A zero-filled numpy array (numpy.zeros, so numpy owns the memory); `data` receives its
+  /// pointer, valid while the array lives (this object keeps a reference).
+  static nb::object owned_array(std::size_t rows, std::size_t cols, S*& data) {
+    nb::module_ np = nb::module_::import_("numpy");
+    const char* dtype = std::is_same_v<S, float> ? "float32" : "float64";
+    nb::object arr = cols ? np.attr("zeros")(nb::make_tuple(rows, cols), dtype)
+                          : np.attr("zeros")(rows, dtype);
+    data = nb::cast<nb::ndarray<S, nb::c_contig, nb::device::cpu>>(arr).data();
+    return arr;
+  }
+
+ public:
+  /// (Re)allocates the in-place buffers: state (6,), u (3,), messages (k, 14), sensed (m, 8),
+  /// obstacles (o, 10). Arrays handed out before stay valid (they own their memory) but are no
+  /// longer read.
+  void reserve(std::size_t k, std::size_t m, std::size_t o) {
+    state_obj_ = owned_array(6, 0, state_buf_);
+    u_obj_ = owned_array(3, 0, u_buf_);
+    messages_obj_ = owned_array(k, kMessageColumns, messages_buf_);
+    sensed_obj_ = owned_array(m, kSensedColumns, sensed_buf_);
+    obstacles_obj_ = owned_array(o, kObstacleColumns, obstacles_buf_);
+    cap_[0] = k, cap_[1] = m, cap_[2] = o;
+  }
+  nb::object state_buffer() { return ensure(), state_obj_; }
+  nb::object u_buffer() { return ensure(), u_obj_; }
+  nb::object messages_buffer() { return ensure(), messages_obj_; }
+  nb::object sensed_buffer() { return ensure(), sensed_obj_; }
+  nb::object obstacles_buffer() { return ensure(), obstacles_obj_; }
+
+  /// step() on the in-place buffers: the first k rows of messages, m of sensed, o of
+  /// obstacles; u is written into the u buffer, which is returned (the same array every time).
+  nb::object step_buffers(S t, std::size_t k, std::size_t m, std::size_t o) {
+    ensure();
+    if (k > cap_[0] || m > cap_[1] || o > cap_[2])
+      throw nb::value_error(("step_buffers: " + std::to_string(k) + " messages, " +
+                             std::to_string(m) + " sensed, " + std::to_string(o) +
+                             " obstacles, but the buffers hold " + std::to_string(cap_[0]) +
+                             ", " + std::to_string(cap_[1]) + ", " + std::to_string(cap_[2]) +
+                             " (reserve() more)")
+                                .c_str());
+    fill_raw(t, state_buf_, messages_buf_, k, sensed_buf_, m, obstacles_buf_, o);
+    last_ = ctl_.step(in_, memory_);
+    for (int i = 0; i < 3; ++i) u_buf_[i] = last_.acceleration[i];
+    return u_obj_;
+  }
+
+ private:
+  void ensure() {
+    if (!state_buf_) reserve(0, 0, 0);
+  }
+
+  nb::object state_obj_, u_obj_, messages_obj_, sensed_obj_, obstacles_obj_;
+  S* state_buf_ = nullptr;
+  S* u_buf_ = nullptr;
+  S* messages_buf_ = nullptr;
+  S* sensed_buf_ = nullptr;
+  S* obstacles_buf_ = nullptr;
+  std::size_t cap_[3] = {0, 0, 0};
 
   iapf::SimController<S> ctl_;
   iapf::EscapeMemory<S> memory_;
@@ -497,6 +563,19 @@ void bind_controller(nb::module_& m, const char* name, const char* dtype) {
            "radius, height, vx, vy, vz, 0].\n"
            "out: an optional array of shape (3,) and the controller's dtype to write u into; "
            "step() then returns None (no allocation).")
+      .def("reserve", &C::reserve, "messages"_a = 0, "sensed"_a = 0, "obstacles"_a = 0,
+           "Allocates the in-place buffers (state, u, messages, sensed, obstacles) for up to "
+           "this many rows; arrays taken before keep their memory but are no longer read.")
+      .def_prop_ro("state", &C::state_buffer, "In-place buffer (6,): [x, y, z, vx, vy, vz].")
+      .def_prop_ro("u", &C::u_buffer, "In-place buffer (3,): step_buffers() writes u here.")
+      .def_prop_ro("messages", &C::messages_buffer, "In-place buffer (k, 14) of messages.")
+      .def_prop_ro("sensed", &C::sensed_buffer, "In-place buffer (m, 8) of sensed UAVs.")
+      .def_prop_ro("obstacles", &C::obstacles_buffer, "In-place buffer (o, 10) of obstacles.")
+      .def("step_buffers", &C::step_buffers, "t"_a, "messages"_a = 0, "sensed"_a = 0,
+           "obstacles"_a = 0,
+           "step() on the in-place buffers, reading the first `messages`, `sensed` and "
+           "`obstacles` rows: no conversion, no allocation. Returns the `u` buffer (the same "
+           "array every call).")
       .def("time_steps", &C::time_steps, "t"_a, "state"_a, "messages"_a.none() = nb::none(),
            "sensed"_a.none() = nb::none(), "obstacles"_a.none() = nb::none(), "n"_a = 100000,
            "Seconds per step of n steps of the same input inside C++ (the benchmark's "

@@ -284,6 +284,34 @@ def test_controller_buffers_and_out(root):
     assert c.time_steps(0.0, state, n=1000) > 0
 
 
+def test_step_buffers_equal_step(root):
+    sc = iapf.load_scenario(root / "scenarios/diamond.yaml")
+    uavs = sc.uavs
+    for dtype in (np.float64, np.float32):
+        c = sc.controller(1, dtype=dtype)
+        msgs = np.array([[u["id"], 0.0, *u["position"], *u["velocity"], *u["formation_offset"],
+                          *u["expected_velocity"]] for u in uavs if u["id"] in c.neighbours],
+                        dtype=dtype)
+        sensed = np.array([[u["id"], *u["position"], *u["velocity"], 1] for u in uavs[1:]],
+                          dtype=dtype)
+        obst = np.array([[0, 135.0, 365.0, 95.0, 20.0, 1.0, 0, 0, 0, 0]], dtype=dtype)
+        state = np.concatenate([uavs[0]["position"], uavs[0]["velocity"]]).astype(dtype)
+        expected = c.step(0.0, state, msgs, sensed, obst)
+        c.reserve(messages=4, sensed=4, obstacles=2)
+        c.state[:] = state
+        c.messages[:2] = msgs
+        c.sensed[:3] = sensed
+        c.obstacles[:1] = obst
+        u = c.step_buffers(0.0, 2, 3, 1)
+        assert u is c.u and u.dtype == dtype
+        assert np.array_equal(u, expected)
+        assert c.last_output()["messages_used"] == 2
+        # fewer rows read: a different input, a different command
+        assert not np.array_equal(c.step_buffers(0.0, 0, 0, 0), expected)
+        with pytest.raises(ValueError, match="reserve"):
+            c.step_buffers(0.0, 5, 0, 0)
+
+
 def test_stubs_and_docstrings():
     pkg = Path(iapf.__file__).parent
     stub = (pkg / "_core.pyi").read_text()
