@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev
   python3-venv
   python3-dev
+  ccache
   python3-jsonschema
   python3-yaml
 )

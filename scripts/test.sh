@@ -8,7 +8,8 @@
 # Environment: IAPF_CMAKE_ARGS (extra configure arguments, word-split), CTEST_PARALLEL_LEVEL,
 # IAPF_TEST_OPT (the test programs' optimisation flags in the Release build, default -O1; empty:
 # -O3 like everything else),
-# IAPF_SKIP_DEPS=1, IAPF_TEST_PYTHON=0 (no Python module, no .venv/), IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
+# IAPF_SKIP_DEPS=1, IAPF_TEST_PYTHON=0 (no Python module, no .venv/), IAPF_CCACHE=0 (no
+# compiler cache), IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
 # "-O1 -g1").
 set -euo pipefail
 
@@ -55,6 +56,13 @@ if [[ "$sanitize" == 0 && "${IAPF_TEST_PYTHON:-1}" == 1 ]]; then
     echo "test.sh: no Python environment: building without the Python module" >&2
     cfg+=(-DIAPF_BUILD_PYTHON=OFF)
   fi
+fi
+
+# ccache (scripts/install-deps.sh): python.pip_install's `pip install .` then compiles nothing
+# this tree has compiled already (the same sources and flags), and a re-run of this script
+# recompiles only what changed. IAPF_CCACHE=0: without it.
+if [[ "${IAPF_CCACHE:-1}" == 1 ]] && command -v ccache >/dev/null 2>&1; then
+  cfg+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 
 cmake -S . -B "$build_dir" "${cfg[@]}" -DIAPF_BUILD_TESTS=ON -DIAPF_BUILD_CLI=ON "${extra[@]}"

@@ -277,6 +277,7 @@ def load_spec(path: str | os.PathLike, out: str | None = None) -> Spec:
         raise SpecError(file, 1, "scenario", "expected exactly one of `scenario` (a scenario "
                                              "file) and `missions` (generated missions)")
     sources: list[tuple[str, dict]] = []  # (scenario file, mission facts)
+    missions_to_write: list[tuple[Path, str]] = []
     out_dir = Path(out) if out else None
     if out_dir is None:
         o = data.get("out")
@@ -318,16 +319,11 @@ def load_spec(path: str | os.PathLike, out: str | None = None) -> Spec:
             if not _is_number(v) or v < 0:
                 raise where(f"missions.envelope.{k}", f"expected a number >= 0, got "
                                                       f"{_describe(v)}")
-        mdir = out_dir / "missions"
-        mdir.mkdir(parents=True, exist_ok=True)
+        mdir = out_dir / "missions"  # written below, once every other key has been checked
         for index in range(first, first + count):
             m = _missions.mission(index, seed, env)
             p = mdir / f"mission-{seed}-{index}.json"
-            text = json.dumps(m["scenario"], indent=1)
-            if not p.exists() or p.read_text() != text:
-                tmp = p.with_suffix(".json.tmp")
-                tmp.write_text(text)
-                os.replace(tmp, p)
+            missions_to_write.append((p, json.dumps(m["scenario"], indent=1)))
             sources.append((str(p.resolve()), {f"mission.{k}": v for k, v in m["facts"].items()}))
 
     algs = data.get("algorithms")
@@ -392,6 +388,12 @@ def load_spec(path: str | os.PathLike, out: str | None = None) -> Spec:
                                                 f"{p['parameter']!r}")
         plots.append((p["metric"], p["parameter"]))
 
+    for p, text in missions_to_write:  # the generated scenarios, needed to validate the runs
+        p.parent.mkdir(parents=True, exist_ok=True)
+        if not p.exists() or p.read_text() != text:
+            tmp = p.with_suffix(".json.tmp")
+            tmp.write_text(text)
+            os.replace(tmp, p)
     tasks: list[Task] = []
     checked: dict[tuple, None] = {}
     for (sc_file, facts), gp, sp, alg, seed in itertools.product(
@@ -597,7 +599,6 @@ def run_sweep(spec: Spec, *, scheduler: str | None = None, workers: int | None =
     result: "start_seconds", "compute_seconds").
     log: where the messages and the progress bar go (default sys.stderr)."""
     log = log or sys.stderr
-    from dask.distributed import as_completed
     out = spec.out
     out.mkdir(parents=True, exist_ok=True)
     if fresh:
@@ -615,6 +616,18 @@ def run_sweep(spec: Spec, *, scheduler: str | None = None, workers: int | None =
     print(f"iapf.sweep: {len(spec.tasks)} runs, {skipped} already finished, {len(todo)} to run; "
           f"results in {out}", file=log)
     writer = _Writer(out)
+    try:
+        _run_todo(todo, writer, stats, scheduler, workers, batch, progress, log)
+    except BaseException:
+        writer.flush()  # an interrupt or a lost cluster: keep the rows that did arrive
+        raise
+    writer.consolidate()
+    return stats
+
+
+def _run_todo(todo, writer, stats, scheduler, workers, batch, progress, log):
+    """Submits `todo` in batches and hands every row to `writer` as it arrives."""
+    from dask.distributed import as_completed
     if todo:
         workers = workers or os.cpu_count() or 1
         t_start = time.perf_counter()
@@ -647,8 +660,6 @@ def run_sweep(spec: Spec, *, scheduler: str | None = None, workers: int | None =
             client.close()
             if cluster is not None:
                 cluster.close()
-    writer.consolidate()
-    return stats
 
 
 # ---- plot -----------------------------------------------------------------------------------

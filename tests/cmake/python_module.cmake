@@ -34,7 +34,8 @@ set_tests_properties(python.sweep PROPERTIES PROCESSORS 2)
 
 add_test(NAME python.pip_install
   COMMAND "${Python_EXECUTABLE}" "${_iapf_pm_dir}/pip_install.py" "${PROJECT_SOURCE_DIR}"
-          "${PROJECT_BINARY_DIR}/pip-target" "${PROJECT_BINARY_DIR}/pip-build")
+          "${PROJECT_BINARY_DIR}/pip-target" "${PROJECT_BINARY_DIR}/pip-build"
+          "${CMAKE_CXX_COMPILER_LAUNCHER}")
 set_tests_properties(python.pip_install PROPERTIES
   LABELS python TIMEOUT 900 COST 5000 PROCESSORS 2
   ENVIRONMENT

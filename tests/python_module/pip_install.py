@@ -1,11 +1,13 @@
 """python.pip_install: `pip install .` builds and installs the module; the installed copy passes
 the CLI comparison tests.
 
-    pip_install.py SOURCE_DIR TARGET_DIR BUILD_DIR
+    pip_install.py SOURCE_DIR TARGET_DIR BUILD_DIR [COMPILER_LAUNCHER]
 
 Runs `pip install SOURCE_DIR --target TARGET_DIR` without build isolation (the .venv/ has
 scikit-build-core and nanobind) and with scikit-build-core's build folder BUILD_DIR, kept between
-runs so that a second install recompiles only what changed. Then checks the installed files and
+runs so that a second install recompiles only what changed; COMPILER_LAUNCHER (the CMake tree's
+CMAKE_CXX_COMPILER_LAUNCHER, ccache with scripts/test.sh) is passed on, so that the sources the
+tree has compiled already come from the cache. Then checks the installed files and
 runs tests/python_module/test_module.py's diamond and stub tests against TARGET_DIR.
 """
 import os
@@ -17,10 +19,13 @@ from pathlib import Path
 
 def main() -> int:
     src, target, build = map(Path, sys.argv[1:4])
+    launcher = sys.argv[4] if len(sys.argv) > 4 else ""
     shutil.rmtree(target, ignore_errors=True)
     cmd = [sys.executable, "-m", "pip", "install", "--disable-pip-version-check", "-q",
            "--no-build-isolation", "--no-deps", "--target", str(target),
            f"--config-settings=build-dir={build}", str(src)]
+    if launcher:
+        cmd.insert(-1, f"--config-settings=cmake.define.CMAKE_CXX_COMPILER_LAUNCHER={launcher}")
     print("+", " ".join(cmd), flush=True)
     if subprocess.run(cmd).returncode != 0:
         print("pip_install: pip install failed", file=sys.stderr)
