@@ -2,7 +2,8 @@
 # pytest, with the interpreter it was built for (.venv/bin/python: scripts/test.sh configures the
 # tree with it). The module is imported from <build>/python, built by this tree; only
 # python.pip_install builds it a second time, the way users do (pip install .), in a build folder
-# kept in <build>/pip-build so that later runs recompile only what changed.
+# kept in <build>/pip-build so that later runs recompile only what changed, and with this tree's
+# compiler, generator and launcher: with ccache (scripts/test.sh) nothing is compiled twice.
 #   python.module       tables, summary and errors equal iapf_sim's; controllers (float, double)
 #                       against the simulator; the GIL released; stubs
 #   python.sweep        python -m iapf.sweep on a 2-worker local cluster (127.0.0.1): rows,
@@ -35,7 +36,8 @@ set_tests_properties(python.sweep PROPERTIES PROCESSORS 2)
 add_test(NAME python.pip_install
   COMMAND "${Python_EXECUTABLE}" "${_iapf_pm_dir}/pip_install.py" "${PROJECT_SOURCE_DIR}"
           "${PROJECT_BINARY_DIR}/pip-target" "${PROJECT_BINARY_DIR}/pip-build"
-          "${CMAKE_CXX_COMPILER_LAUNCHER}")
+          "--launcher=${CMAKE_CXX_COMPILER_LAUNCHER}" "--generator=${CMAKE_GENERATOR}"
+          "--cxx=${CMAKE_CXX_COMPILER}")
 set_tests_properties(python.pip_install PROPERTIES
   LABELS python TIMEOUT 900 COST 5000 PROCESSORS 2
   ENVIRONMENT
