@@ -1,6 +1,6 @@
 # The Python module `iapf` (package python/iapf/, extension iapf._core). Added by the top-level
-# CMakeLists.txt when IAPF_BUILD_PYTHON is ON: by `pip install .` (scikit-build-core, pyproject.toml)
-# and by scripts/test.sh, whose build tree then holds an importable package in
+# CMakeLists.txt when IAPF_BUILD_PYTHON is ON: by `pip install .` (scikit-build-core,
+# pyproject.toml) and by scripts/test.sh, whose build tree then holds an importable package in
 # <build>/python/ (the extension next to copies of python/iapf/*.py and tools/missions.py) for the
 # python.module tests. The extension links iapf_cli_io, the CLI's loader and recorder.
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
@@ -10,7 +10,8 @@ if(NOT nanobind_DIR)
                   RESULT_VARIABLE _iapf_nanobind_rc)
   if(NOT _iapf_nanobind_rc EQUAL 0)
     message(FATAL_ERROR "iapf: IAPF_BUILD_PYTHON needs nanobind for ${Python_EXECUTABLE} "
-                        "(scripts/setup-python.sh installs it into .venv/; or pip install nanobind)")
+                        "(scripts/setup-python.sh installs it into .venv/; or pip install "
+                        "nanobind)")
   endif()
   set(nanobind_DIR "${_iapf_nanobind_dir}")
 endif()

@@ -539,12 +539,11 @@ class _Writer:
 
     def __init__(self, out: Path, interval: float = 5.0):
         self.out, self.interval = out, interval
-        self.parts = out / "parts"
-        self.parts.mkdir(parents=True, exist_ok=True)
+        self.parts = out / "parts"  # made by the first flush that has rows
         self.pending: list[dict] = []
         self.last = time.monotonic()
         existing = [int(p.stem.split("-")[1]) for p in self.parts.glob("part-*.parquet")
-                    if p.stem.split("-")[1].isdigit()]
+                    if p.stem.split("-")[1].isdigit()] if self.parts.is_dir() else []
         self.next = max(existing, default=-1) + 1
 
     def add(self, row: dict) -> None:
@@ -562,6 +561,7 @@ class _Writer:
         self.last = time.monotonic()
         if not self.pending:
             return
+        self.parts.mkdir(parents=True, exist_ok=True)
         _write_parquet(_frame(self.pending), self.parts / f"part-{self.next:06d}.parquet")
         self.next += 1
         self.pending = []
@@ -571,6 +571,8 @@ class _Writer:
         self.flush()
         df = read_results(self.out)
         _write_parquet(_frame(df.to_dict("records")), self.out / "results.parquet")
+        if not self.parts.is_dir():
+            return
         for p in self.parts.glob("part-*.parquet"):
             p.unlink()
         try:
@@ -584,7 +586,7 @@ class _Writer:
 def _client(scheduler: str | None, workers: int):
     from dask.distributed import Client, LocalCluster
     if scheduler:
-        return Client(scheduler, timeout="30s"), None
+        return Client(scheduler, timeout="5s"), None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                            host="127.0.0.1", dashboard_address=None,
                            silence_logs=logging.CRITICAL)
@@ -780,6 +782,11 @@ def main(argv: list[str] | None = None) -> int:
         print("iapf.sweep: interrupted; the finished runs are kept (run again to resume)",
               file=sys.stderr)
         return EXIT_INTERRUPTED
+    except (OSError, TimeoutError) as e:  # no scheduler at --scheduler, a cluster that died
+        where = f"the scheduler at {a.scheduler}" if a.scheduler else "the local cluster"
+        print(f"iapf.sweep: error: cannot run on {where}: {e}; the finished runs are kept",
+              file=sys.stderr)
+        return EXIT_FAILED
     wall = time.perf_counter() - t0
     print(f"iapf.sweep: {stats['ran']} runs in {wall:.1f} s ({stats['failed']} failed, "
           f"{stats['skipped']} skipped as finished); {spec.out / 'results.parquet'}",

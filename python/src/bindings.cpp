@@ -136,7 +136,8 @@ std::pair<nb::object, std::vector<DiagnosticTuple>> load(
     const std::string& file,
     const std::vector<std::tuple<std::string, std::string, std::string, bool>>& overrides) {
   std::vector<iapf::cli::Override> ov;
-  for (const auto& [path, value, origin, parse] : overrides) ov.push_back({path, value, origin, parse});
+  for (const auto& [path, value, origin, parse] : overrides)
+    ov.push_back({path, value, origin, parse});
   iapf::cli::LoadResult r;
   {
     nb::gil_scoped_release unlocked;  // a 64 MiB scenario takes a while to parse
@@ -290,7 +291,8 @@ iapf::UavSetup<T> cast(const iapf::UavSetup<S>& u) {
   o.target = u.target.template cast<T>();
   o.formation_offset = u.formation_offset.template cast<T>();
   o.expected_velocity = u.expected_velocity.template cast<T>();
-  for (const iapf::Link<S>& l : u.links) o.links.push_back({l.neighbour, T(l.weight), T(l.expected_distance)});
+  for (const iapf::Link<S>& l : u.links)
+    o.links.push_back({l.neighbour, T(l.weight), T(l.expected_distance)});
   return o;
 }
 
@@ -301,7 +303,8 @@ using In2 = nb::ndarray<const S, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 template <class S>
 using Out3 = nb::ndarray<S, nb::shape<3>, nb::c_contig, nb::device::cpu>;
 
-constexpr std::size_t kMessageColumns = 14;  // sender, stamp, x y z, vx vy vz, ox oy oz, evx evy evz
+// sender, stamp, x y z, vx vy vz, ox oy oz, evx evy evz
+constexpr std::size_t kMessageColumns = 14;
 constexpr std::size_t kSensedColumns = 8;    // id, x y z, vx vy vz, velocity_known
 constexpr std::size_t kObstacleColumns = 10;  // shape, x y z, radius, height, vx vy vz, (unused)
 
@@ -351,7 +354,8 @@ class PyController {
       last_ = ctl_.step(in_, memory_);
       sink += last_.acceleration[0];
     }
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     volatile S keep = sink;
     (void)keep;
     return n ? s / static_cast<double>(n) : 0.0;
@@ -390,7 +394,9 @@ class PyController {
     return ids;
   }
   std::string algorithm() const { return iapf::to_string(ctl_.params().algorithm); }
-  double max_acceleration() const { return double(iapf::effective_max_acceleration(ctl_.params())); }
+  double max_acceleration() const {
+    return double(iapf::effective_max_acceleration(ctl_.params()));
+  }
 
  private:
   static iapf::SimController<S> make(const PyScenario& s, int uav) {
@@ -554,7 +560,8 @@ void bind_controller(nb::module_& m, const char* name, const char* dtype) {
       .def("step", &C::step_py, "t"_a, "state"_a, "messages"_a.none() = nb::none(),
            "sensed"_a.none() = nb::none(), "obstacles"_a.none() = nb::none(),
            "out"_a.none() = nb::none(),
-           "One control step (Eq. 27, or the scenario's algorithm): returns u [m/s^2], shape (3,).\n\n"
+           "One control step (Eq. 27, or the scenario's algorithm): returns u [m/s^2], "
+           "shape (3,).\n\n"
            "t: the UAV's time [s]. state: [x, y, z, vx, vy, vz].\n"
            "messages: (k, 14) rows [sender id, stamp, x, y, z, vx, vy, vz, ox, oy, oz, evx, evy, "
            "evz] (the neighbour's state, formation offset and expected velocity).\n"
@@ -613,7 +620,9 @@ NB_MODULE(_core, m) {
       .def_prop_ro("record_interval", [](const PyScenario& s) { return s.sc.record_interval; },
                    "time.record_interval [s].")
       .def_prop_ro("algorithm",
-                   [](const PyScenario& s) { return std::string(iapf::to_string(s.sc.controller.algorithm)); },
+                   [](const PyScenario& s) {
+                     return std::string(iapf::to_string(s.sc.controller.algorithm));
+                   },
                    "The algorithm (A1, A2, A3, A4 or robust).");
 
   m.def("uavs", [](const PyScenario& s) {

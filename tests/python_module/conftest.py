@@ -1,4 +1,4 @@
-"""pytest fixtures of the iapf module's tests (ctest: python.module*, tests/cmake/python_module.cmake).
+"""pytest fixtures of the iapf module's tests (ctest: python.*, tests/cmake/python_module.cmake).
 
 Environment: IAPF_SIM, the iapf_sim binary to compare with (default <repo>/build/iapf_sim);
 PYTHONPATH must reach the package (ctest sets <build>/python, or it is pip-installed).

@@ -1,4 +1,5 @@
-"""python -m iapf.sweep: a 2-worker local cluster on loopback, resume, missions, plots, bad specs."""
+"""python -m iapf.sweep: a 2-worker local cluster on loopback, resume, missions, plots, bad
+specs."""
 import textwrap
 from pathlib import Path
 
@@ -54,9 +55,10 @@ def test_sweep_on_two_local_workers(grid_run, root):
     assert (df.wall_seconds > 0).all()
     # each row is the run it names: the same as simulating it here
     for _, r in df.iloc[[0, 5]].iterrows():
+        damping = r["param:controller.velocity_damping"]
         sc = iapf.load_scenario(root / "scenarios/diamond.yaml",
                                 {"time.duration": 20, "sensing.position_noise": 0.2,
-                                 "controller.velocity_damping": r["param:controller.velocity_damping"],
+                                 "controller.velocity_damping": damping,
                                  "sensing.seed": int(r.seed)}, algorithm=r.algorithm)
         res = iapf.simulate(sc, threads=1)
         assert r["min_separation.distance"] == res.summary["min_separation"]["distance"]
@@ -187,3 +189,16 @@ def test_plot_command(grid_run, tmp_path, capsys):
     assert sweep.main(["plot", str(out), "steps", "controller.gains.gamma1"]) == 2
     assert "swept: controller.velocity_damping" in capsys.readouterr().err
     assert sweep.main(["plot", str(tmp_path), "steps", "x"]) == 2
+
+
+def test_unreachable_scheduler_is_a_clear_error(tmp_path, root, capsys):
+    import socket
+    with socket.socket() as s:  # a free port with nothing listening
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    spec = write_spec(tmp_path, f"scenario: {root}/scenarios/diamond.yaml\nout: o\n")
+    assert sweep.main([str(spec), "--scheduler", f"tcp://127.0.0.1:{port}", "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert f"cannot run on the scheduler at tcp://127.0.0.1:{port}" in err, err
+    assert not (tmp_path / "o" / "results.parquet").exists()
+    assert not (tmp_path / "o" / "parts").exists()
