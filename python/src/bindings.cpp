@@ -7,7 +7,6 @@
 // ScenarioError and columns into pandas DataFrames. Physics: none here.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
-#include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
@@ -296,17 +295,86 @@ iapf::UavSetup<T> cast(const iapf::UavSetup<S>& u) {
   return o;
 }
 
-template <class S>
-using In1 = nb::ndarray<const S, nb::shape<6>, nb::device::cpu>;
-template <class S>
-using In2 = nb::ndarray<const S, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
-template <class S>
-using Out3 = nb::ndarray<S, nb::shape<3>, nb::c_contig, nb::device::cpu>;
-
 // sender, stamp, x y z, vx vy vz, ox oy oz, evx evy evz
 constexpr std::size_t kMessageColumns = 14;
 constexpr std::size_t kSensedColumns = 8;    // id, x y z, vx vy vz, velocity_known
 constexpr std::size_t kObstacleColumns = 10;  // shape, x y z, radius, height, vx vy vz, (unused)
+
+/// A numpy array (or anything with the buffer protocol) read as a C-contiguous block of S: taken
+/// as it is when its format, order and dimensions fit (the common case costs one
+/// PyObject_GetBuffer, cheaper than a general ndarray conversion), else converted once with
+/// numpy.ascontiguousarray(x, dtype). Shape mismatches raise ValueError naming the argument.
+template <class S>
+class Buffer {
+ public:
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  /// cols 0: a vector of `rows` values; else (any rows, cols). writable: `out` (no conversion).
+  Buffer(nb::handle h, const char* what, Py_ssize_t rows, Py_ssize_t cols, bool writable = false) {
+    if (!h.is_valid() || h.is_none()) return;
+    if (take(h, rows, cols, writable)) return;
+    release();
+    if (writable)
+      throw nb::type_error((std::string(what) + ": expected a writable C-contiguous " +
+                            dtype_name() + " array of shape (3,)")
+                               .c_str());
+    converted_ = nb::module_::import_("numpy").attr("ascontiguousarray")(h, dtype_name());
+    if (take(converted_, rows, cols, false)) return;
+    std::string got = "(";
+    for (int d = 0; d < view_.ndim; ++d)
+      got += (d ? ", " : "") + std::to_string(view_.shape[d]);
+    if (view_.ndim == 1) got += ",";
+    got += ")";
+    release();
+    throw nb::value_error((std::string(what) + ": expected an array of shape " +
+                           (cols ? "(k, " + std::to_string(cols) + ")"
+                                 : "(" + std::to_string(rows) + ",)") +
+                           ", got " + got)
+                              .c_str());
+  }
+  ~Buffer() { release(); }
+  S* data() const noexcept { return data_; }
+  std::size_t rows() const noexcept { return rows_; }
+
+ private:
+  static const char* dtype_name() { return std::is_same_v<S, float> ? "float32" : "float64"; }
+  static bool format_ok(const char* f) {
+    if (!f) return false;
+    if (*f == '@' || *f == '=' || *f == '<') ++f;  // native, standard or little-endian order
+    return f[0] == (std::is_same_v<S, float> ? 'f' : 'd') && f[1] == '\0';
+  }
+  bool take(nb::handle h, Py_ssize_t rows, Py_ssize_t cols, bool writable) {
+    const int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(h.ptr(), &view_, flags) != 0) {
+      PyErr_Clear();
+      view_.ndim = 0;
+      return false;
+    }
+    held_ = true;
+    const bool shape_ok =
+        cols == 0 ? view_.ndim == 1 && view_.shape[0] == rows
+                  : (view_.ndim == 2 && view_.shape[1] == cols) ||
+                        (view_.ndim == 1 && view_.shape[0] == 0);  // an empty list of rows
+    if (!format_ok(view_.format)) {
+      release();
+      return false;
+    }
+    if (!shape_ok) return false;  // kept for the message; released by the caller
+    data_ = static_cast<S*>(view_.buf);
+    rows_ = cols == 0 ? 1 : (view_.ndim == 2 ? static_cast<std::size_t>(view_.shape[0]) : 0);
+    return true;
+  }
+  void release() noexcept {
+    if (held_) PyBuffer_Release(&view_);
+    held_ = false;
+  }
+
+  Py_buffer view_{};
+  bool held_ = false;
+  nb::object converted_;
+  S* data_ = nullptr;
+  std::size_t rows_ = 0;
+};
 
 /// One UAV's controller for Python: the simulator's controller type (the scenario's distance
 /// backend), its robust-algorithm memory, and input buffers that grow once and are then reused.
@@ -316,37 +384,51 @@ class PyController {
   PyController(const PyScenario& s, int uav)
       : ctl_(make(s, uav)) {}
 
-  /// Fills the input from the arrays and steps. Not allocating once the buffers are large enough.
-  const iapf::ControlOutput<S>& step(S t, const In1<S>& state, const In2<S>* messages,
-                                     const In2<S>* sensed, const In2<S>* obstacles) {
-    fill(t, state, messages, sensed, obstacles);
+  nb::object step_py(S t, nb::handle state, nb::handle messages, nb::handle sensed,
+                     nb::handle obstacles, nb::handle out) {
+    const Buffer<S> st(state, "state", 6, 0), ms(messages, "messages", 0, kMessageColumns),
+        se(sensed, "sensed", 0, kSensedColumns), ob(obstacles, "obstacles", 0, kObstacleColumns),
+        o3(out, "out", 3, 0, true);
+    if (!st.data()) throw nb::type_error("state: expected an array [x, y, z, vx, vy, vz]");
+    fill_raw(t, st.data(), ms.data(), ms.rows(), se.data(), se.rows(), ob.data(), ob.rows());
     last_ = ctl_.step(in_, memory_);
-    return last_;
-  }
-
-  nb::object step_py(S t, In1<S> state, std::optional<In2<S>> messages,
-                     std::optional<In2<S>> sensed, std::optional<In2<S>> obstacles,
-                     std::optional<Out3<S>> out) {
-    const iapf::ControlOutput<S>& o =
-        step(t, state, messages ? &*messages : nullptr, sensed ? &*sensed : nullptr,
-             obstacles ? &*obstacles : nullptr);
-    if (out) {  // written in place; returning it would wrap it anew (an allocation)
-      S* p = out->data();
-      for (int i = 0; i < 3; ++i) p[i] = o.acceleration[i];
+    const iapf::ControlOutput<S>& o = last_;
+    if (o3.data()) {  // written in place; returning it would wrap it anew (an allocation)
+      for (int i = 0; i < 3; ++i) o3.data()[i] = o.acceleration[i];
       return nb::none();
     }
-    S* heap = new S[3]{o.acceleration[0], o.acceleration[1], o.acceleration[2]};
-    nb::capsule owner(heap, [](void* p) noexcept { delete[] static_cast<S*>(p); });
-    return nb::cast(nb::ndarray<nb::numpy, S, nb::shape<3>>(heap, {3}, owner));
+    return new_vector3(o.acceleration);
+  }
+
+  /// A new numpy array (3,) holding v. numpy.empty() (cached) and a buffer write: about half the
+  /// cost of exporting an nb::ndarray, the largest part of a step() call's overhead.
+  static nb::object new_vector3(const iapf::Vec3<S>& v) {
+    // Leaked on purpose: destroying Python objects after the interpreter ends would crash.
+    static nb::object* empty = new nb::object(nb::module_::import_("numpy").attr("empty"));
+    static nb::object* dtype = new nb::object(
+        nb::module_::import_("numpy").attr("dtype")(std::is_same_v<S, float> ? "float32"
+                                                                              : "float64"));
+    nb::object a = (*empty)(3, *dtype);
+    Py_buffer view;
+    if (PyObject_GetBuffer(a.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) != 0)
+      throw nb::python_error();
+    S* p = static_cast<S*>(view.buf);
+    for (int i = 0; i < 3; ++i) p[i] = v[i];
+    PyBuffer_Release(&view);
+    return a;
   }
 
   /// Seconds per step of `n` C++ steps on one converted input: the reference the Python call's
   /// overhead is measured against (bench/python_step.py).
-  double time_steps(S t, In1<S> state, std::optional<In2<S>> messages,
-                    std::optional<In2<S>> sensed, std::optional<In2<S>> obstacles,
-                    std::size_t n) {
-    fill(t, state, messages ? &*messages : nullptr, sensed ? &*sensed : nullptr,
-         obstacles ? &*obstacles : nullptr);
+  double time_steps(S t, nb::handle state, nb::handle messages, nb::handle sensed,
+                    nb::handle obstacles, std::size_t n) {
+    {
+      const Buffer<S> st(state, "state", 6, 0), ms(messages, "messages", 0, kMessageColumns),
+          se(sensed, "sensed", 0, kSensedColumns),
+          ob(obstacles, "obstacles", 0, kObstacleColumns);
+      if (!st.data()) throw nb::type_error("state: expected an array [x, y, z, vx, vy, vz]");
+      fill_raw(t, st.data(), ms.data(), ms.rows(), se.data(), se.rows(), ob.data(), ob.rows());
+    }
     nb::gil_scoped_release unlocked;
     S sink = 0;
     const auto start = std::chrono::steady_clock::now();
@@ -408,30 +490,6 @@ class PyController {
     const iapf::UavSetup<double> setup = iapf::make_setup(s.sc, static_cast<std::size_t>(uav - 1));
     return iapf::SimController<S>(cast<S>(s.sc.controller), cast<S>(setup),
                                   iapf::SelectableDistance{s.sc.distance_backend});
-  }
-
-  static void check_columns(const In2<S>& a, std::size_t want, const char* what) {
-    if (a.shape(1) != want)
-      throw nb::value_error((std::string(what) + ": expected an array of shape (k, " +
-                             std::to_string(want) + "), got (" + std::to_string(a.shape(0)) +
-                             ", " + std::to_string(a.shape(1)) + ")")
-                                .c_str());
-  }
-
-  void fill(S t, const In1<S>& state, const In2<S>* messages, const In2<S>* sensed,
-            const In2<S>* obstacles) {
-    const auto x = state.view();
-    const S st[6] = {x(0), x(1), x(2), x(3), x(4), x(5)};
-    const auto rows = [](const In2<S>* a, std::size_t want, const char* what) -> std::size_t {
-      if (!a || a->shape(0) == 0) return 0;
-      check_columns(*a, want, what);
-      return a->shape(0);
-    };
-    const std::size_t k = rows(messages, kMessageColumns, "messages");
-    const std::size_t m = rows(sensed, kSensedColumns, "sensed");
-    const std::size_t o = rows(obstacles, kObstacleColumns, "obstacles");
-    fill_raw(t, st, k ? messages->data() : nullptr, k, m ? sensed->data() : nullptr, m,
-             o ? obstacles->data() : nullptr, o);
   }
 
   /// The input from row-major buffers (the layouts of step()'s arrays).
