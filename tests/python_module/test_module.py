@@ -282,6 +282,19 @@ def test_controller_buffers_and_out(root):
     with pytest.raises(ValueError, match="shape code"):
         c.step(0.0, state, obstacles=np.array([[7.0, 0, 0, 0, 1, 1, 0, 0, 0, 0]]))
     assert c.time_steps(0.0, state, n=1000) > 0
+    # other dtypes, orders and sequences are converted; the result is the same
+    wide = np.zeros((6, 2))
+    wide[:, 0] = state
+    assert np.array_equal(c.step(0.0, wide[:, 0]), u)          # a strided view
+    assert np.array_equal(c.step(0.0, list(state)), u)         # a list
+    c32 = sc.controller(1, dtype=np.float32)
+    assert np.array_equal(c32.step(0.0, state), c32.step(0.0, state.astype(np.float32)))
+    with pytest.raises(ValueError, match=r"state: expected an array of shape \(6,\)"):
+        c.step(0.0, state[:5])
+    with pytest.raises(TypeError, match="out: expected a writable"):
+        c.step(0.0, state, out=np.zeros(3, dtype=np.float32))
+    with pytest.raises(TypeError, match="state"):
+        c.step(0.0, None)
 
 
 def test_step_buffers_equal_step(root):
