@@ -185,6 +185,20 @@ def test_simulate_releases_the_gil(root):
     assert ticks >= 0.25 * elapsed / 0.0011, f"{ticks} ticks in {elapsed:.3f} s"
 
 
+def test_keyboard_interrupt_stops_a_run(root):
+    """Ctrl-C during simulate(): _thread.interrupt_main() trips the same flag as SIGINT."""
+    import _thread
+    sc = iapf.load_scenario(root / "scenarios/diamond.yaml",
+                            {"time.dt": 0.0005, "time.duration": 300})
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        iapf.simulate(sc, threads=1, tables=[])  # ~4-6 s to the end here
+    timer.join()
+    assert time.perf_counter() - start < 2.0
+
+
 # ---- controllers -----------------------------------------------------------------------------
 
 def step_inputs(res, sc_file, k, dtype):
