@@ -202,3 +202,20 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path, root, capsys):
     assert f"cannot run on the scheduler at tcp://127.0.0.1:{port}" in err, err
     assert not (tmp_path / "o" / "results.parquet").exists()
     assert not (tmp_path / "o" / "parts").exists()
+
+
+def test_the_documented_spec(root):
+    """docs/python.md's spec is examples/sweep.yaml, and it expands as the docs say."""
+    import re
+    import yaml
+    doc = (root / "docs" / "python.md").read_text()
+    block = re.search(r"```yaml\n# SPEC.yaml.*?\n(.*?)```", doc, re.S).group(1)
+    example = root / "examples" / "sweep.yaml"
+    assert yaml.safe_load(block) == yaml.safe_load(example.read_text())
+    spec = sweep.load_spec(example)
+    assert len(spec.tasks) == 3 * 20 * 2 * 5
+    assert {t.algorithm for t in spec.tasks} == {"A4", "robust"}
+    delays = {t.params["communication.delay"] for t in spec.tasks}
+    assert len(delays) == 20 and all(0.0 <= d <= 0.3 for d in delays)
+    assert spec.plots == [("min_separation.distance", "controller.velocity_damping")]
+    assert not spec.out.exists()  # loading a spec writes nothing
