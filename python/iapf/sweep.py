@@ -403,7 +403,9 @@ def load_spec(path: str | os.PathLike, out: str | None = None) -> Spec:
         ident = {"scenario": sc_file, "overrides": overrides, "algorithm": alg, "seed": seed}
         task = Task(_run_id(ident), sc_file, overrides, alg, seed, params, facts, trajectories,
                     threads)
-        key = (sc_file, json.dumps(overrides, default=str), alg)
+        # Validated once per scenario, point and algorithm: a seed (an integer in [0, 2^53),
+        # checked above) cannot make a scenario invalid that another seed keeps valid.
+        key = (sc_file, json.dumps(list(fixed.items()) + list(params.items()), default=str), alg)
         if key not in checked:
             checked[key] = None
             try:
