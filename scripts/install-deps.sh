@@ -13,6 +13,8 @@ packages=(
   catch2
   libbenchmark-dev
   python3-venv
+  python3-dev
+  ccache
   python3-jsonschema
   python3-yaml
 )
