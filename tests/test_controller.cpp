@@ -1,12 +1,14 @@
 // Tests include/iapf/controller.hpp.
 // The per-UAV control law (Eq. 27) and the baselines of §5.2, as one UAV computes it on board.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include "iapf/controller.hpp"
 #include "support/diamond_uav.hpp"
+#include "support/field_checks.hpp"
 
 using namespace iapf;
 using iapf_test::paper_params;
@@ -111,10 +113,94 @@ TEST_CASE("the baselines differ from A4 exactly as §5.2 describes", "[controlle
     CHECK(a2.consensus.isZero());
     CHECK(a2.repulsive.isApprox(a4.repulsive));
   }
-  SECTION("A3: consensus, unweighted inter-UAV field, repulsion blind to the obstacle speed") {
+  SECTION("A3: consensus, unweighted inter-UAV field, no repulsion from a moving obstacle") {
     CHECK(a3.consensus.isApprox(a4.consensus));
     CHECK(a3.inter_uav.isApprox(a4.inter_uav / 2.0));  // a_ij = 2 replaced by 1
-    CHECK(a3.repulsive.norm() < a4.repulsive.norm());  // e^{v_o - rho} > e^{-rho}
+    // "the dynamic obstacles are not considered in the repulsive potential field function"
+    CHECK_FALSE(a4.repulsive.isZero());
+    CHECK(a3.repulsive.isZero());
+  }
+  SECTION("a3_static_repulsion (ours): A3 repelling the moving obstacle, blind to its speed") {
+    const auto a3s = run(Algorithm::ref27_static_repulsion);
+    CHECK(a3s.consensus.isApprox(a3.consensus));
+    CHECK(a3s.inter_uav.isApprox(a3.inter_uav));
+    CHECK(a3s.repulsive.norm() > 0.0);
+    CHECK(a3s.repulsive.norm() < a4.repulsive.norm());  // e^{v_o - rho} > e^{-rho}
+  }
+}
+
+TEST_CASE("A3 repels static obstacles and ignores moving ones, their +infinity shell included",
+          "[controller]") {
+  using S = double;
+  ControlInput<S> in;
+  in.self.position = Vec3<S>(100, 300, 120);
+  Obstacle<S> o;
+  o.position = Vec3<S>(108, 300, 120);
+  o.radius = 5;  // 3 m from the UAV: inside d_omax = 20 m
+  const auto run = [&](Algorithm a, const Obstacle<S>& ob) {
+    const std::vector<Obstacle<S>> obs = {ob};
+    ControlInput<S> i = in;
+    i.obstacles = obs;
+    return Controller<S>(paper_params<S>(a), uav1<S>()).step(i);
+  };
+  // Static: A3 and its variant are the same law (Eq. 18's second line either way).
+  const auto st3 = run(Algorithm::ref27, o), st3s = run(Algorithm::ref27_static_repulsion, o);
+  CHECK_FALSE(st3.repulsive.isZero());
+  CHECK(st3.repulsive == st3s.repulsive);
+  // The same obstacle moving, and 1 m from the UAV (inside d_omin = 2 m: +infinity).
+  o.velocity = Vec3<S>(0, 0.5, 0);
+  o.position = Vec3<S>(106, 300, 120);
+  const auto mv3 = run(Algorithm::ref27, o), mv3s = run(Algorithm::ref27_static_repulsion, o);
+  CHECK_FALSE(mv3.barrier);
+  CHECK(mv3.repulsive.isZero());
+  CHECK(mv3s.barrier);  // the variant sees the shell as a static obstacle's
+}
+
+TEST_CASE("A1 with the centre-line point pushes along x - x_op, the gradient (Eq. 9)",
+          "[controller]") {
+  using S = double;
+  ControllerParams<S> p = paper_params<S>(Algorithm::classic_apf);
+  p.surface_point = SurfacePointRule::centre_line;
+  const auto repulsion = [&](const Obstacle<S>& o, const Vec3<S>& x) {
+    ControlInput<S> in;
+    in.self.position = x;
+    const std::vector<Obstacle<S>> obs = {o};
+    in.obstacles = obs;
+    return Vec3<S>(Controller<S>(p, uav1<S>()).step(in).repulsive / p.gains.gamma3);
+  };
+  const S d_o = p.classic.influence_distance;
+  SECTION("cylinder side, where the centre line is not the surface normal") {
+    Obstacle<S> cyl;
+    cyl.shape = ObstacleShape::cylinder;
+    cyl.radius = 10;
+    cyl.height = 40;
+    const Vec3<S> x(14, 0, 30);  // the line to x_o = (0, 0, 20) meets the side at (10, 0, 22.9)
+    const SurfacePoint<S> sp = centre_line_surface_point(cyl, x);
+    const Vec3<S> dir = (x - sp.point).normalized();
+    // The surface normal there is (1, 0, 0), far from x - x_op: the old direction fails below.
+    REQUIRE((sp.normal - dir).norm() > 0.5);
+    const S d = (x - sp.point).norm();
+    REQUIRE(d < d_o);
+    // -grad of Eq. 8 at fixed x_op (the point held fixed, as the paper holds its gains fixed).
+    const auto U = [&](const Vec3<S>& y) {
+      return classic_repulsive_potential<S>((y - sp.point).norm(), p.classic);
+    };
+    iapf_test::check_gradient<S>(U, x, repulsion(cyl, x), std::min(d, d_o - d));
+  }
+  SECTION("sphere: x_op moves with x, and the force is the full gradient of Eq. 8") {
+    Obstacle<S> sph;
+    sph.position = Vec3<S>(5, -3, 40);
+    sph.radius = 10;
+    std::mt19937 rng(15);
+    for (int k = 0; k < 50; ++k) {
+      const S d = iapf_test::uniform<S>(rng, 0.5, 19.5);
+      const Vec3<S> x = sph.position + (sph.radius + d) * iapf_test::random_direction<S>(rng);
+      const auto U = [&](const Vec3<S>& y) {
+        return classic_repulsive_potential<S>(centre_line_surface_point(sph, y).signed_distance,
+                                              p.classic);
+      };
+      iapf_test::check_gradient<S>(U, x, repulsion(sph, x), std::min(d, d_o - d));
+    }
   }
 }
 

@@ -33,11 +33,21 @@ namespace iapf {
 enum class Algorithm {
   classic_apf,     ///< A1: Eq. 6-10, no inter-UAV field, no consensus
   iapf,            ///< A2: the IAPF alone, Eq. 11-24 (u = gamma3 F_usi)
-  ref27,           ///< A3: IAPF + consensus, inter-UAV field without communication weights
-                   ///<     (a_ij -> 1) and repulsion without the obstacle speed (Eq. 18, 2nd line)
+  ref27,           ///< A3: ref. [27] as §5.2 characterises it: IAPF + consensus, inter-UAV field
+                   ///<     without communication weights (a_ij -> 1), and "the dynamic obstacles
+                   ///<     are not considered in the repulsive potential field function": no
+                   ///<     Eq. 16-17 term (nor its +inf shell) for a moving obstacle (v_o > 0)
   iapf_consensus,  ///< A4: Eq. 27, the proposed algorithm
   robust,          ///< ours, beyond the paper: prioritised, degree-normalised, bounded (robust.hpp)
+  /// Ours, a variant of A3 (this project's earlier A3): as ref27, but moving obstacles are repelled
+  /// like static ones at their current position (Eq. 18's second line, the speed ignored).
+  ref27_static_repulsion,
 };
+
+/// A3 and its variant: the inter-UAV field without a_ij, Eq. 18 without v_o.
+inline bool is_ref27(Algorithm a) noexcept {
+  return a == Algorithm::ref27 || a == Algorithm::ref27_static_repulsion;
+}
 
 inline const char* to_string(Algorithm a) noexcept {
   switch (a) {
@@ -51,6 +61,8 @@ inline const char* to_string(Algorithm a) noexcept {
       return "A4";
     case Algorithm::robust:
       return "robust";
+    case Algorithm::ref27_static_repulsion:
+      return "a3_static_repulsion";
   }
   return "?";
 }
@@ -62,23 +74,28 @@ inline const char* describe(Algorithm a) noexcept {
     case Algorithm::iapf:
       return "IAPF alone (Eq. 11-24)";
     case Algorithm::ref27:
-      return "IAPF + consensus as ref. [27] (unweighted, no v_o)";
+      return "IAPF + consensus as ref. [27] (unweighted, moving obstacles not repelled)";
     case Algorithm::iapf_consensus:
       return "IAPF + consensus (Eq. 27)";
     case Algorithm::robust:
       return "prioritised IAPF + degree-normalised consensus, bounded (ours, beyond the paper)";
+    case Algorithm::ref27_static_repulsion:
+      return "A3 repelling moving obstacles like static ones (ours, a variant of A3)";
   }
   return "?";
 }
 
-/// Accepts "A1".."A4", the names classic_apf, iapf, ref27, iapf_consensus, and "robust".
+/// Accepts "A1".."A4", the names classic_apf, iapf, ref27, iapf_consensus, and "robust" and
+/// "a3_static_repulsion" (alias ref27_static_repulsion), ours.
 inline bool parse_algorithm(const std::string& s, Algorithm& out) noexcept {
   const std::pair<const char*, Algorithm> names[] = {
       {"A1", Algorithm::classic_apf},    {"classic_apf", Algorithm::classic_apf},
       {"A2", Algorithm::iapf},           {"iapf", Algorithm::iapf},
       {"A3", Algorithm::ref27},          {"ref27", Algorithm::ref27},
       {"A4", Algorithm::iapf_consensus}, {"iapf_consensus", Algorithm::iapf_consensus},
-      {"robust", Algorithm::robust}};
+      {"robust", Algorithm::robust},
+      {"a3_static_repulsion", Algorithm::ref27_static_repulsion},
+      {"ref27_static_repulsion", Algorithm::ref27_static_repulsion}};
   for (const auto& [name, a] : names)
     if (s == name) {
       out = a;
@@ -359,12 +376,28 @@ class Controller {
     const S reach = classic ? params_.classic.influence_distance : params_.repulsive.d_max;
     const bool centre_line = params_.surface_point == SurfacePointRule::centre_line;
     ObstacleBatch<S, 16> batch;
+    // A3 (ref. [27] as §5.2 describes it): "the dynamic obstacles are not considered in the
+    // repulsive potential field function", so a moving obstacle (v_o > 0, Eq. 18's condition)
+    // contributes nothing, not even its +infinity shell.
+    const bool skip_moving = alg == Algorithm::ref27;
     for (const Obstacle<S>& o : in.obstacles) {
       if (!valid_obstacle(o)) continue;
+      if (skip_moving && o.velocity.squaredNorm() > S(0)) continue;
       const SurfacePoint<S> sp = surface_point(o, self.position);
       if (!(sp.signed_distance <= reach)) continue;  // out of range (or NaN): no force
+      // grad ||x - x_op|| (Eq. 9, 17): for the closest point (closed form or FCL) it is the
+      // returned outward normal (x - x_op) / d; for the centre-line point it is the direction
+      // x - x_op at fixed x_op (as the gains are held fixed), not the surface normal there.
+      Vec3<S> grad = sp.normal;
+      if (centre_line) {
+        const Vec3<S> n_o = detail::unit_or_zero(Vec3<S>(xs - sp.point * inv_l));
+        if (!n_o.isZero()) grad = n_o;
+      }
       if (classic) {
-        rep.add(classic_repulsive_force(sp.signed_distance * inv_l, sp.normal, classic_, sc));
+        // Eq. 9 pushes along grad ||x - x_op||; its barrier (d <= 0) along the outward normal.
+        const S d = sp.signed_distance * inv_l;
+        const Vec3<S>& dir = d > detail::tiny_length<S>() ? grad : sp.normal;
+        rep.add(classic_repulsive_force(d, dir, classic_, sc));
         continue;
       }
       const std::size_t i = batch.size++;
@@ -374,15 +407,7 @@ class Controller {
       // v_o = ||v||, Obstacle::speed(); static obstacles (v = 0) skip the square root.
       const S v2 = o.velocity.squaredNorm();
       batch.speed[i] = v2 > S(0) ? std::sqrt(v2) * inv_velocity_unit_ : S(0);
-      if (centre_line) {
-        // grad ||x - x_op|| is the centre-line direction, not the surface normal.
-        Vec3<S> n_o = detail::unit_or_zero(Vec3<S>(xs - sp.point * inv_l));
-        batch.gradient[i] = n_o.isZero() ? sp.normal : n_o;
-      } else {
-        // For the closest point (closed form or FCL) grad ||x - x_op|| = (x - x_op) / d is the
-        // returned outward normal.
-        batch.gradient[i] = sp.normal;
-      }
+      batch.gradient[i] = grad;
       if (batch.full()) {
         repulsive_forces(tt, batch, repulsive_, sc, rep);
         batch.size = 0;
@@ -403,7 +428,7 @@ class Controller {
           const std::size_t i = pairs.size++;
           pairs.diff[i] = xs - xj;
           // a_ij in Eq. 22, or 1 for A3 (ref. [27] has no communication weights).
-          pairs.weight[i] = alg == Algorithm::ref27 ? S(1) : link->weight;
+          pairs.weight[i] = is_ref27(alg) ? S(1) : link->weight;
           pairs.expected_distance[i] = link->expected_distance;
           if (pairs.full()) {
             inter_uav_forces(pairs, inter_uav_, sc, uav);
@@ -429,7 +454,7 @@ class Controller {
     Vec3<S> u_c = Vec3<S>::Zero();
     const FormationError<S> own =
         formation_error(self, setup_.formation_offset, setup_.expected_velocity);
-    const bool use_consensus = alg == Algorithm::ref27 || alg == Algorithm::iapf_consensus;
+    const bool use_consensus = is_ref27(alg) || alg == Algorithm::iapf_consensus;
     std::size_t hint = 0;
     for (std::size_t k = 0; k < in.messages.size(); ++k) {
       const NeighbourMessage<S>& m = in.messages[k];
@@ -707,7 +732,7 @@ class Controller {
     repulsive_ = params_.repulsive;
     repulsive_.d_min /= l;
     repulsive_.d_max /= l;
-    if (params_.algorithm == Algorithm::ref27) repulsive_.use_obstacle_speed = false;
+    if (is_ref27(params_.algorithm)) repulsive_.use_obstacle_speed = false;
     inter_uav_ = params_.inter_uav;
     inter_uav_.d_min /= l;
     inter_uav_.d_max /= l;

@@ -54,7 +54,8 @@ prints a summary on stdout.
 Options:
   --out DIR              output directory, created with its parents (default: out/<scenario name>)
   --algorithm NAME       A1, A2, A3, A4 or classic_apf, iapf, ref27, iapf_consensus (the
-                         paper's), or robust (ours, docs/model.md) (overrides `algorithm`)
+                         paper's), or robust, a3_static_repulsion (ours, docs/model.md)
+                         (overrides `algorithm`)
   --duration S           maximum simulated time in s (overrides time.duration)
   --dt S                 integration step in s (overrides time.dt)
   --record-interval S    time between recorded rows in s, 0 = every step
@@ -359,9 +360,9 @@ int parse_args(int argc, char** argv, Options& opt) {
     } else if (name == "--algorithm") {
       Algorithm a{};
       if (!parse_algorithm(v, a)) {
-        const std::vector<std::string> names = {"A1",          "A2",   "A3",    "A4",
-                                                "classic_apf", "iapf", "ref27", "iapf_consensus",
-                                                "robust"};
+        const std::vector<std::string> names = {
+            "A1",    "A2",           "A3",     "A4", "classic_apf", "iapf", "ref27",
+            "iapf_consensus", "robust", "a3_static_repulsion", "ref27_static_repulsion"};
         const std::string near = closest_match(v, names);
         return usage_error("--algorithm: expected " + join_alternatives(names) + ", got '" + v +
                            "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)"));

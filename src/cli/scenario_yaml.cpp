@@ -175,7 +175,8 @@ class ScenarioConverter {
   static std::vector<std::pair<std::string, Algorithm>> algorithm_names() {
     std::vector<std::pair<std::string, Algorithm>> out;
     for (const char* name :
-         {"A1", "A2", "A3", "A4", "classic_apf", "iapf", "ref27", "iapf_consensus", "robust"}) {
+         {"A1", "A2", "A3", "A4", "classic_apf", "iapf", "ref27", "iapf_consensus", "robust",
+          "a3_static_repulsion", "ref27_static_repulsion"}) {
       Algorithm a{};
       if (parse_algorithm(name, a)) out.emplace_back(name, a);
     }
