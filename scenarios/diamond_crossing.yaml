@@ -45,6 +45,13 @@ controller:
     length_unit: 10.0         # m, deviation: lengths in Eq. 6-24 measured in 10 m (literal: 1 m)
   velocity_damping: 1.0       # 1/s, deviation: Eq. 27 has none (0), so targets are never reached
   unlinked: {weight: 1.0, distance: 10.0}   # deviation: a_ij = 0 pairs repel below 10 m (literal: 0)
+  # |u| <= 2 g (choice; the paper has no limit). A multirotor can produce any acceleration a with
+  # |a + g z| <= (T/W) g, so |a| <= (T/W - 1) g is flyable in every direction, straight up included;
+  # 2 g needs T/W >= 3, which a commodity 500-class quadrotor has (ArduPilot's frame parameters
+  # for the Holybro X500 v2: MOT_THST_HOVER 0.29, i.e. T/W ~ 3.4). PX4's MPC_ACC_HOR_MAX (5 m/s^2)
+  # and ArduPilot's 30 deg lean limit are comfort settings of their trajectory generators, not
+  # physical limits. docs/model.md, "Vehicle limits".
+  max_acceleration: 19.6      # m/s^2
 
 uavs:                         # Table 2 and Eq. 43 (d_uij = 40 m)
   - position: [20.0, 480.0, 129.6]

@@ -44,6 +44,10 @@ controller:
     length_unit: 1.0          # m: literal
   velocity_damping: 0.0       # Eq. 27 as printed
   unlinked: {weight: 0.0, distance: 10.0}   # Eq. 21-22 as printed: a_ij = 0 pairs do not interact
+  # No acceleration limit, as the paper (Eq. 27 has none): the library's default 1e6 m/s^2 is its
+  # finite stand-in. Kept unbounded on purpose: this file is the printed text, and a realistic
+  # 2 g (scenarios/diamond.yaml) would be one more deviation from it (docs/model.md, deviation 3).
+  max_acceleration: 1.0e6     # m/s^2
 
 uavs:                         # Table 2 and Eq. 43 (d_uij = 40 m)
   - position: [20.0, 480.0, 129.6]
