@@ -156,6 +156,31 @@ TEST_CASE("A3 repels static obstacles and ignores moving ones, their +infinity s
   CHECK(mv3s.barrier);  // the variant sees the shell as a static obstacle's
 }
 
+TEST_CASE("barrier normals that cancel leave the finite fields in command (docs/model.md, 2)",
+          "[controller][degenerate]") {
+  using S = double;
+  const Controller<S> c(paper_params<S>(Algorithm::iapf), uav1<S>());
+  ControlInput<S> in;
+  in.self.position = Vec3<S>(100, 300, 120);
+  Obstacle<S> left, right;
+  left.radius = right.radius = 5;
+  left.position = Vec3<S>(94, 300, 120);   // 1 m away: inside d_omin = 2 m
+  right.position = Vec3<S>(106, 300, 120);  // the same on the other side: normals -x and +x
+  const std::vector<Obstacle<S>> both = {left, right};
+  in.obstacles = both;
+  const ControlOutput<S> out = c.step(in);
+  CHECK(out.barrier);
+  REQUIRE(out.attractive.norm() > 0.0);
+  REQUIRE(out.attractive.norm() < paper_params<S>().max_acceleration);
+  CHECK(out.acceleration.isApprox(out.attractive + out.repulsive + out.inter_uav));
+  // One barrier alone: the command is the acceleration limit along its normal.
+  const std::vector<Obstacle<S>> one = {right};
+  in.obstacles = one;
+  const ControlOutput<S> single = c.step(in);
+  CHECK(single.barrier);
+  CHECK(single.acceleration.isApprox(Vec3<S>(-paper_params<S>().max_acceleration, 0, 0)));
+}
+
 TEST_CASE("A1 with the centre-line point pushes along x - x_op, the gradient (Eq. 9)",
           "[controller]") {
   using S = double;
