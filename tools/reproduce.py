@@ -1,20 +1,27 @@
 #!/usr/bin/env python3
-"""Regenerate docs/reproduction.md and docs/figures/*.png: the paper's §5.2 claims, tested.
+"""Regenerate docs/reproduction.md and its figures in docs/figures/: the paper's §5.2 claims,
+tested on ensembles.
 
     scripts/setup-python.sh                      # once: .venv with matplotlib
     .venv/bin/python tools/reproduce.py [--sim PATH]
 
-Runs tools/compare.py's four algorithms on scenarios/diamond.yaml, diamond_crossing.yaml and
-diamond_literal.yaml (run directories under out/reproduce/, not kept in git), draws the figures
-with tools/plot_run.py into docs/figures/ (replacing every PNG there), and writes
-docs/reproduction.md: the three comparison tables, one section per claim of §5.2 with the measured
-numbers, the figures and a verdict from the rules stated in the report, and a Discussion section
-copied from docs/reproduction_discussion.md when that file exists. The output depends only on the
-simulator's results: the same build gives the same report, byte for byte.
+Runs the unperturbed scenarios/diamond.yaml, diamond_crossing.yaml and diamond_literal.yaml
+under A1-A4 for the figures (run directories under out/reproduce/, not kept in git), then the
+ensembles of tools/ensemble.py (every scenario from --seeds perturbed starts at dt = 0.01, 0.025
+and 0.05 s, fixed-length runs, A1-A4 and a3_static_repulsion; also the two chosen scenarios
+without their acceleration limit) and the paired A1-A4 ranking on --missions random missions of
+tools/missions.py, with and without the 2 g limit. Draws the figures with tools/plot_run.py into
+docs/figures/ (replacing only the PNGs this tool writes: names starting with diamond_ or
+ensemble_), and writes docs/reproduction.md: one section per claim of §5.2 with the shares and
+distributions over the ensembles, a verdict from the rules stated in the report, the ranking, and
+a Discussion section copied from docs/reproduction_discussion.md when that file exists. The
+output depends only on the simulator's results: the same build gives the same report, byte for
+byte. About 25 minutes on 2 cores with the defaults.
 
 --sim PATH: the iapf_sim binary (default build/iapf_sim). --docs DIR: write DIR/reproduction.md
-and DIR/figures/ instead of docs/ (for tests). Exit 0 on success, 1 when a simulation or a plot
-failed, 2 on a missing iapf_sim or Python package.
+and DIR/figures/ instead of docs/ (for tests). --reuse: take the ensembles from RUNS/*.csv of an
+earlier run. Exit 0 on success, 1 when a simulation or a plot failed, 2 on a missing iapf_sim or
+Python package.
 """
 import os
 import sys
@@ -45,12 +52,15 @@ if __name__ == "__main__":
 
 import argparse  # noqa: E402
 import concurrent.futures  # noqa: E402
+import csv  # noqa: E402
 import glob  # noqa: E402
 import math  # noqa: E402
 import subprocess  # noqa: E402
 
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import compare  # noqa: E402
+import ensemble  # noqa: E402
+import missions  # noqa: E402
 import plot_run  # noqa: E402
 from plot_run import np, plt  # noqa: E402
 
@@ -67,11 +77,12 @@ FIGURE_PLAN = {
 SHORT = {"diamond": "diamond", "diamond_crossing": "crossing", "diamond_literal": "literal"}
 
 # The rules' constants (stated in the report).
-FIRST_SPHERE = 4          # obstacles[4]: Table 1's sphere 1, (135, 365, 95)
-STAGNATION_RADIUS = 60.0  # m: "near the first sphere"
+FIRST_SPHERE = ensemble.FIRST_SPHERE  # obstacles[4]: Table 1's sphere 1, (135, 365, 95)
+STAGNATION_RADIUS = ensemble.STAGNATION_RADIUS  # m: "near the first sphere"
 A3_CLAIM_T, A4_CLAIM_T, BAND = 100.0, 80.0, 10.0  # s: "about the 100th / 80th second" +- BAND
 FLUCTUATION = 1.0         # m/s: velocity change caused by the moving obstacle that counts
-WINDOW_TAIL = 5.0         # s: the moving-obstacle window extends this long after it leaves
+WINDOW_TAIL = ensemble.WINDOW_TAIL  # s: the moving-obstacle window extends this long after it
+#                                     leaves
 
 
 # ---- reading results ----------------------------------------------------------------------------
@@ -139,83 +150,8 @@ def f(v, digits=2, none="never"):
     return compare.fmt(v, none, digits)
 
 
-def later(a, b):
-    """a later than b, None meaning never (= +inf). Both never: not later."""
-    a = math.inf if a is None else a
-    b = math.inf if b is None else b
-    return a > b
-
-
 def in_band(t, centre):
     return t is not None and abs(t - centre) <= BAND
-
-
-def final_distances(r):
-    """'min-max' of the UAVs' final distances to their targets [m]."""
-    d = [compare.num(u.get("final_distance")) for u in r.uavs()]
-    d = [x for x in d if x is not None]
-    if not d:
-        return "?"
-    return f"{min(d):.2f}" if max(d) - min(d) < 0.005 else f"{min(d):.2f}-{max(d):.2f}"
-
-
-def stopped_early(res):
-    """Which runs ended because every UAV arrived, in words."""
-    done = {sc: [a for a in compare.ALGORITHMS if res[(sc, a)].s.get("stopped_because")
-                 == "all_arrived"] for sc, _ in SCENARIOS}
-    parts = []
-    for sc, algs in done.items():
-        if len(algs) == len(compare.ALGORITHMS):
-            parts.append(f"every run of {sc}")
-        elif algs:
-            parts.append(f"{sc} {', '.join(algs)}")
-    return "here " + (" and ".join(parts) if parts else "none of the runs")
-
-
-def alt_reading(r, centre):
-    """The other reading of 'at about the Nth second after obstacle avoidance'."""
-    a = r.recovery_after()
-    if a is None:
-        return ("Read instead as N s *after* the last obstacle encounter, the formation is not "
-                "recovered at all.")
-    return (f"Read instead as {centre:g} s *after* the last obstacle encounter, the formation "
-            f"recovers {a:.2f} s after it: {'within' if in_band(a, centre) else 'outside'} "
-            f"the same +- {BAND:g} s band.")
-
-
-# ---- the moving obstacle's effect on the velocities (Fig. 6 claim) --------------------------
-
-def moving_effect(base, cross):
-    """How much the moving obstacle changed the velocities: diamond and diamond_crossing differ
-    only in that obstacle, so before it comes within the encounter distance both runs are
-    identical. Returns dict(window=(t0, t1), peak, time, uav, series=(t, dev)) or None when the
-    moving obstacle never comes within the encounter distance of a UAV."""
-    rc, rb = cross.run, base.run
-    intervals = rc.moving_near_intervals()
-    if not intervals:
-        return None
-    t0 = intervals[0][0]
-    t1 = intervals[-1][1] + WINDOW_TAIL
-    common = sorted(set(rc.uavs) & set(rb.uavs))
-    tc = rc.traj[common[0]]["t"]
-    t_end = min(min(rc.traj[u]["t"][-1] for u in common), min(rb.traj[u]["t"][-1] for u in common))
-    t = tc[tc <= t_end]
-    dev = np.zeros(len(t))
-    who = np.zeros(len(t), dtype=int)
-    for u in common:
-        d = np.sqrt(sum((np.interp(t, rc.traj[u]["t"], rc.traj[u][c])
-                         - np.interp(t, rb.traj[u]["t"], rb.traj[u][c])) ** 2
-                        for c in ("vx", "vy", "vz")))
-        who = np.where(d > dev, u, who)
-        dev = np.maximum(dev, d)
-    inside = (t >= t0) & (t <= t1)
-    if not inside.any():
-        return None
-    i = int(np.argmax(np.where(inside, dev, -1.0)))
-    before = dev[t < t0]
-    return {"window": (float(t0), float(min(t1, t_end))), "peak": float(dev[i]),
-            "time": float(t[i]), "uav": int(who[i]), "series": (t, dev),
-            "before": float(before.max()) if len(before) else 0.0}
 
 
 # ---- figures made here ----------------------------------------------------------------------
@@ -296,25 +232,6 @@ def moving_effect_figure(res, effects, path):
 
 # ---- the report ---------------------------------------------------------------------------------
 
-def verdict(conds):
-    vals = [c[1] for c in conds if c[1] is not None]
-    if not vals:
-        return "not testable"
-    if all(vals):
-        return "reproduced"
-    if not any(vals):
-        return "refuted"
-    return "partly reproduced"
-
-
-def cond_lines(conds):
-    out = []
-    for label, value, detail in conds:
-        mark = "n/a" if value is None else ("holds" if value else "fails")
-        out.append(f"- {label}: **{mark}** ({detail})")
-    return out
-
-
 def img(name, alt):
     return f"![{alt}](figures/{name})"
 
@@ -329,196 +246,445 @@ def table(header, rows):
     return out
 
 
-def write_report(res, effects, figures, docs_dir, sim_version):
+# ---- the ensembles ----------------------------------------------------------------------------
+
+HOLDS, FAILS = 0.9, 0.1  # a condition holds for an ensemble in >= 90 % of its runs, fails in <= 10 %
+SETS = [  # (set, its diamond scenario, its crossing scenario or None, description)
+    ("chosen", "diamond", "diamond_crossing", "the shipped diamond.yaml / diamond_crossing.yaml "
+     "(|u| <= 2 g)"),
+    ("unbounded", "diamond_unbounded", "diamond_crossing_unbounded", "the same without the "
+     "acceleration limit (1e6 m/s²)"),
+    ("literal", "diamond_literal", None, "diamond_literal.yaml"),
+]
+PAPER_ALGS = ("A1", "A2", "A3", "A4")
+ENSEMBLE_ALGS = PAPER_ALGS + ("a3_static_repulsion",)
+# Fixed-length mission runs too: a run that stops at arrival ends before a slow formation has
+# settled, which would count against the consensus algorithms.
+RANKING_FIXED = ["--set", "stop.when_all_arrived=false"]
+RANKING_SETTINGS = [("2 g", RANKING_FIXED + ["--set", "controller.max_acceleration=19.6"]),
+                    ("unbounded", RANKING_FIXED)]
+
+
+class Ensemble:
+    """The ensemble's rows, indexed by (scenario, algorithm, dt, seed)."""
+
+    def __init__(self, rows):
+        self.rows = [r for r in rows if r.get("status") == "ok"]
+        self.failed = [r for r in rows if r.get("status") != "ok"]
+        self.by = {(r["scenario"], r["algorithm"], r["dt"], r["seed"]): r for r in self.rows}
+        self.dts = sorted({r["dt"] for r in self.rows})
+        self.seeds = sorted({r["seed"] for r in self.rows})
+
+    def keys(self, dt=None):
+        return [(d, k) for d in self.dts if dt is None or d == dt for k in self.seeds]
+
+    def get(self, sc, alg, d, k):
+        return self.by.get((sc, alg, d, k))
+
+    def values(self, sc, alg, field, dt=None):
+        return [r[field] for d, k in self.keys(dt) if (r := self.get(sc, alg, d, k))]
+
+
+def status(k, n):
+    if n == 0:
+        return None
+    p = k / n
+    return "holds" if p >= HOLDS else "fails" if p <= FAILS else "mixed"
+
+
+def evaluate(ens, cond, dt=None):
+    """(k, n): the runs (dt, seed) for which cond(d, k) is True, of those where it is defined."""
+    k = n = 0
+    for d, s in ens.keys(dt):
+        v = cond(d, s)
+        if v is None:
+            continue
+        n += 1
+        k += bool(v)
+    return k, n
+
+
+def verdict_of(statuses):
+    st = [s for s in statuses if s is not None]
+    if not st:
+        return "not testable"
+    if all(s == "holds" for s in st):
+        return "reproduced"
+    if all(s == "fails" for s in st):
+        return "refuted"
+    return "partly reproduced"
+
+
+def tnum(v):
+    return math.inf if v is None else v
+
+
+def claim_block(ens, conds, sets):
+    """conds: [(label, fn(set_tuple) -> cond(d, k) or None)]. Table of shares per set and dt,
+    the per-set statuses, and the verdict per set."""
+    header = ["set", "dt [s]"] + [c[0] for c in conds]
+    rows, verdicts = [], {}
+    for st in sets:
+        fns = [c[1](st) for c in conds]
+        for dt in [None] + ens.dts:
+            cells = []
+            for fn in fns:
+                if fn is None:
+                    cells.append("n/a")
+                    continue
+                k, n = evaluate(ens, fn, dt)
+                cells.append(ensemble.share(k, n) if n else "n/a")
+            rows.append([st[0] if dt is None else "", "all" if dt is None else f"{dt:g}"] + cells)
+        verdicts[st[0]] = [status(*evaluate(ens, fn)) if fn else None for fn in fns]
+    return table(header, rows), verdicts
+
+
+def status_lines(conds, statuses):
+    out = []
+    for (label, _), s in zip(conds, statuses):
+        out.append(f"- {label}: **{s or 'n/a'}**")
+    return out
+
+
+def dist_table(ens, scs, algs, fields):
+    """Rows 'scenario algorithm' with median [5 %, 95 %] of each field over all dt and seeds."""
+    header = ["scenario", "algorithm", "runs"] + [f[1] for f in fields]
+    rows = []
+    for sc in scs:
+        for a in algs:
+            vals = ens.values(sc, a, "status")
+            if not vals:
+                continue
+            cells = [ensemble.spread(ens.values(sc, a, f[0]), f[2] if len(f) > 2 else 2)
+                     for f in fields]
+            rows.append([sc, a, len(vals)] + cells)
+    return table(header, rows)
+
+
+def ensemble_figure(ens, path):
+    """Formation-recovery and velocity-consensus times of every run, per algorithm and set."""
+    sets = [("chosen", "diamond"), ("unbounded", "diamond_unbounded"),
+            ("literal", "diamond_literal")]
+    algs = ("A2", "A3", "A4")
+    colours = {"A2": "tab:orange", "A3": "tab:blue", "A4": "tab:green"}
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5), sharey=True)
+    top = ensemble.DURATION + 10
+    rng = np.random.default_rng(15)
+    for ax, field, title in ((axes[0], "recovery", "formation recovered at t [s]"),
+                             (axes[1], "consensus", "velocity consensus at t [s]")):
+        ticks, labels = [], []
+        for i, (st, sc) in enumerate(sets):
+            for j, a in enumerate(algs):
+                x0 = i * (len(algs) + 1) + j
+                v = np.array([top if x is None else x for x in ens.values(sc, a, field)], float)
+                if not len(v):
+                    continue
+                ax.scatter(x0 + rng.uniform(-0.3, 0.3, len(v)), v, s=6, alpha=0.5,
+                           color=colours[a], label=a if i == 0 else None)
+                ticks.append(x0)
+                labels.append(f"{a}\n{st}")
+        for tc in (A4_CLAIM_T, A3_CLAIM_T):
+            ax.axhspan(tc - BAND, tc + BAND, color="0.5", alpha=0.12)
+        ax.axhline(top, color="k", lw=0.6, ls=":")
+        ax.set_xticks(ticks)
+        ax.set_xticklabels(labels, fontsize=7)
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0].set_ylabel("t [s]  (dotted line: never within the run)")
+    axes[0].legend(loc="lower left", fontsize=8)
+    fig.suptitle(f"diamond ensembles ({len(ens.seeds)} perturbed starts x dt in "
+                 f"{{{', '.join(f'{d:g}' for d in ens.dts)}}} s, {ensemble.DURATION:g} s runs); "
+                 "grey bands: the paper's 80 s and 100 s +- 10 s", fontsize=10)
+    fig.tight_layout()
+    plot_run.save(fig, path)
+
+
+def literal_figure(ens, path):
+    """Minimum UAV-UAV separation of every literal run, per algorithm and dt."""
+    fig, ax = plt.subplots(figsize=(12, 4.5))
+    rng = np.random.default_rng(16)
+    ticks, labels = [], []
+    for i, a in enumerate(PAPER_ALGS):
+        for j, d in enumerate(ens.dts):
+            x0 = i * (len(ens.dts) + 1) + j
+            v = np.array(ens.values("diamond_literal", a, "min_separation", d), float)
+            if not len(v):
+                continue
+            ax.scatter(x0 + rng.uniform(-0.3, 0.3, len(v)), v, s=7, alpha=0.6)
+            ticks.append(x0)
+            labels.append(f"{a}\ndt {d:g}")
+    ax.axhline(2.0, color="r", lw=1, ls="--", label="safety distance 2 m")
+    ax.set_yscale("log")
+    ax.set_xticks(ticks)
+    ax.set_xticklabels(labels, fontsize=8)
+    ax.set_ylabel("min separation over the run [m]")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("diamond_literal: minimum separation of every perturbed run", fontsize=10)
+    fig.tight_layout()
+    plot_run.save(fig, path)
+
+
+# ---- the random missions: the paper's ranking --------------------------------------------------
+
+RANK_MEASURES = [  # (field, label, higher is better)
+    ("arrived", "every UAV arrived", True),
+    ("uav_collision", "UAV-UAV collision", False),
+    ("obstacle_collision", "inside an obstacle", False),
+    ("formation_restored", "formation restored at the end", True),
+]
+
+
+def ranking_tables(rows, setting):
+    ok = [r for r in rows if r.get("status") == "ok" and r.get("setting") == setting]
+    by = {}
+    for r in ok:
+        by.setdefault(r["algorithm"], {})[r["mission"]] = r
+    algs = [a for a in PAPER_ALGS if a in by]
+    missions_all = sorted(set.intersection(*(set(by[a]) for a in algs)), key=int) if algs else []
+    L = []
+    head = ["algorithm", "missions"] + [m[1] for m in RANK_MEASURES] + \
+        ["arrival time [s], median [5 %, 95 %] (arrived)"]
+    rows_t = []
+    for a in algs:
+        rs = [by[a][m] for m in missions_all]
+        cells = [ensemble.share(sum(int(r[f]) for r in rs), len(rs)) for f, _, _ in RANK_MEASURES]
+        at = [float(r["arrival_time"]) for r in rs if str(r["arrived"]) == "1"]
+        rows_t.append([a, len(rs)] + cells + [ensemble.spread(at, 1)])
+    L += table(head, rows_t) + [""]
+    head = ["A4 - X, paired over missions"] + [m[1] for m in RANK_MEASURES] + \
+        ["arrival time A4 - X [s] (both arrived)"]
+    rows_p, calls = [], {}
+    for x in [a for a in algs if a != "A4"]:
+        cells = []
+        for f, label, better in RANK_MEASURES:
+            pairs = [(int(by["A4"][m][f]), int(by[x][m][f])) for m in missions_all]
+            mean, lo, hi = ensemble.bootstrap_mean_diff(pairs)
+            good = lo > 0 if better else hi < 0
+            bad = hi < 0 if better else lo > 0
+            calls[(x, f)] = "A4 better" if good else "A4 worse" if bad else "not resolved"
+            cells.append(f"{100 * mean:+.1f} pp [{100 * lo:+.1f}, {100 * hi:+.1f}]: "
+                         f"{calls[(x, f)]}")
+        pairs = [(float(by["A4"][m]["arrival_time"]), float(by[x][m]["arrival_time"]))
+                 for m in missions_all if str(by["A4"][m]["arrived"]) == "1"
+                 and str(by[x][m]["arrived"]) == "1"]
+        mean, lo, hi = ensemble.bootstrap_mean_diff(pairs)
+        cells.append(f"{mean:+.1f} [{lo:+.1f}, {hi:+.1f}] (n = {len(pairs)})" if pairs else "-")
+        rows_p.append([f"X = {x}"] + cells)
+    L += table(head, rows_p) + [""]
+    return L, calls, len(missions_all)
+
+
+# ---- the report ---------------------------------------------------------------------------------
+
+def write_report(res, ens, ranking, rank_meta, effects, figures, docs_dir, sim_version, cfg):
     R = lambda sc, a: res[(sc, a)]  # noqa: E731
     d1 = R("diamond", "A1")
     sphere = d1.obstacle_centre(FIRST_SPHERE)
     sphere_txt = "(" + ", ".join(f"{x:g}" for x in sphere) + ")" if sphere is not None else "?"
     th = d1.s.get("thresholds") or {}
+    n_seeds, dts = len(ens.seeds), ens.dts
+    dts_txt = ", ".join(f"{d:g}" for d in dts)
     L = []
     L += ["# Reproduction of the paper's §5.2 (generated)", "",
           "<!-- Generated by tools/reproduce.py: do not edit. Hand-written analysis goes into "
           "docs/reproduction_discussion.md, which is copied into the Discussion section. -->", "",
-          "This page is generated. To regenerate it and every figure in `docs/figures/`:", "",
+          "This page is generated. To regenerate it and every figure it links in "
+          "`docs/figures/` (about 25 minutes on 2 cores):", "",
           "```sh", "scripts/setup-python.sh        # once: .venv/ with matplotlib",
           f"{COMMAND}   # [--sim build/iapf_sim]", "```", "",
           f"Simulator: `{sim_version}`. Each claim of §5.2 of the paper "
-          "(`shared/paper/iapf-consensus-formation.txt`) is quoted briefly, then tested against "
-          "the runs' `summary.json` with the rule written under it. A rule's verdict is "
-          "**reproduced** when all of its conditions hold, **refuted** when none does, and "
-          "**partly reproduced** otherwise; a condition that a scenario cannot test is left out "
-          "(n/a).", ""]
-    L += ["## Scenarios", "",
-          "* [`scenarios/diamond.yaml`](../scenarios/diamond.yaml): §5.1 as printed (Tables 1-2, "
-          "Eq. 42-43, the gains), with the sizes the paper omits chosen and the five model "
-          "deviations of [docs/model.md](model.md) (field length unit 10 m, velocity damping, "
-          "Eq. 22's attraction zero at `d_uij`, a barrier below `d_umin`, repulsion between "
-          "unlinked UAVs) without which the UAVs never settle at their targets.",
-          "* [`scenarios/diamond_crossing.yaml`](../scenarios/diamond_crossing.yaml): the same, "
-          "but the moving sphere travels along x - y = 100 and crosses the route at about "
-          "(300, 200, 95) when the formation is there. The paper's sphere moves from "
-          "(120, 25, 95) to (25, 120, 95), along x + y = 145, while the formation flies along "
-          "x + y = 500: it never comes near a UAV (closest approach in diamond.yaml: "
-          f"{f(R('diamond', 'A4').moving_clearance())} m under A4), so every claim about dynamic "
-          "obstacles is tested on this scenario instead.",
-          "* [`scenarios/diamond_literal.yaml`](../scenarios/diamond_literal.yaml): diamond.yaml "
-          "with every deviation set back to the printed text (see [docs/model.md](model.md)); "
-          "shown for comparison, not used for the verdicts.", "",
-          "The times come from `summary.json` (definitions in "
-          + ("[docs/metrics.md](metrics.md)" if os.path.isfile(os.path.join(ROOT, "docs",
-                                                                             "metrics.md"))
-             else "`include/iapf/metrics.hpp`")
-          + "): *formation recovered at t* is the first time after "
-          "the last obstacle encounter (a UAV within "
-          f"{th.get('encounter_distance', '?')} m of an obstacle surface) from which the "
-          "largest formation error over the graph edges stays within "
+          "(`shared/paper/iapf-consensus-formation.txt`) is quoted briefly, then tested with the "
+          "rule written under it, **on ensembles, not single runs**: every scenario is run from "
+          f"{n_seeds} seeded perturbations of the start positions (each coordinate of each UAV's "
+          f"start moved by N(0, {ensemble.SIGMA:g}² m²), `tools/ensemble.py`) at each of dt = "
+          f"{dts_txt} s, i.e. {n_seeds * len(dts)} runs per scenario and algorithm, each of fixed "
+          f"length {ensemble.DURATION:g} s (`stop.when_all_arrived: false`: no stop at arrival, so "
+          "a convergence at the 80th or 100th second can be seen). The same seed moves the "
+          "starts of every scenario and algorithm alike, so runs with the same (dt, seed) are "
+          "paired.", "",
+          "A rule's condition **holds** for an ensemble when it is true in at least "
+          f"{100 * HOLDS:.0f} % of its runs, **fails** when in at most {100 * FAILS:.0f} %, and is "
+          "**mixed** otherwise; a claim is **reproduced** when every condition holds, "
+          "**refuted** when every condition fails, and **partly reproduced** otherwise "
+          "(a condition a scenario cannot test is n/a). Tables give shares as "
+          "`k/n = p % [95 % Wilson interval]` and quantities as `median [5 %, 95 %]` over the "
+          "runs ('never': not within the run, counted as later than any time). The verdict of "
+          "each claim is on the shipped scenarios (set *chosen*); the same rule on the other two "
+          "sets is given under it.", ""]
+    L += ["## Scenarios and algorithms", "",
+          "* **chosen**: [`scenarios/diamond.yaml`](../scenarios/diamond.yaml), §5.1 as printed "
+          "(Tables 1-2, Eq. 42-43, the gains) with the sizes the paper omits chosen and the "
+          "model deviations of [docs/model.md](model.md) (field length unit 10 m, velocity "
+          "damping, Eq. 22's attraction zero at `d_uij`, a barrier below `d_umin`, repulsion "
+          "between unlinked UAVs) without which the UAVs never settle at their targets, and the "
+          "vehicle limit |u| <= 2 g (19.6 m/s², docs/model.md, 'Vehicle limits'); with "
+          "[`scenarios/diamond_crossing.yaml`](../scenarios/diamond_crossing.yaml), the same but "
+          "with the moving sphere on x - y = 100, crossing the route at about (300, 200, 95) "
+          "when the formation is there. The paper's sphere moves along x + y = 145 while the "
+          "formation flies along x + y = 500: it never comes near a UAV (closest approach in the "
+          f"unperturbed diamond.yaml run: {f(R('diamond', 'A4').moving_clearance())} m under "
+          "A4), so every claim about dynamic obstacles is tested on the crossing scenario.",
+          "* **unbounded**: the same two files with `controller.max_acceleration` set back to "
+          "the library's 1e6 m/s² (the paper has no limit): what the realistic limit changes.",
+          "* **literal**: [`scenarios/diamond_literal.yaml`](../scenarios/diamond_literal.yaml), "
+          "diamond.yaml with the model deviations 4, 5, 8, 9 and 10 of docs/model.md set back to "
+          "the printed text and no acceleration limit. It keeps the choices the paper does not "
+          "make (obstacle sizes, `d_omin`, `d_omax`, `d_umin`, `d_umax`, `v_max`, dt) and the "
+          "deviations without which nothing can be computed (1-3, 6-7, 11-15). It has no "
+          "crossing variant, so the moving-obstacle conditions are n/a there.", "",
+          "Algorithms: A1-A4 of §5.2 (`controller.hpp`; A3 is ref. [27] as the paper describes "
+          "it: the inter-UAV field without `a_ij`, Eq. 18 without `v_o`, and **no repulsion from "
+          "moving obstacles**, since \"the dynamic obstacles are not considered in the repulsive "
+          "potential field function\"), and `a3_static_repulsion` (ours: A3 repelling the moving "
+          "sphere like a static one, which was this project's A3 before; shown beside A3).", "",
+          "The times come from `summary.json` (definitions in [docs/metrics.md](metrics.md)): "
+          "*formation recovered at t* is the first time after the last obstacle encounter (a "
+          f"UAV within {th.get('encounter_distance', '?')} m of an obstacle surface) from which "
+          "the largest formation error over the graph edges stays within "
           f"{th.get('formation_tolerance', '?')} m to the end of the run; *velocity consensus* "
           "the first time from which the largest velocity error over the edges stays within "
           f"{th.get('velocity_tolerance', '?')} m/s; both only count when that lasted at least "
-          f"{th.get('hold_time', '?')} s. A UAV *stagnated* when it moved slower than "
-          f"{th.get('stagnation_speed', '?')} m/s away from its target for "
-          f"{th.get('stagnation_time', '?')} s. 'never': not within the run. A run stops once "
-          "all UAVs have arrived and stayed there (`stop.when_all_arrived`; "
-          + stopped_early(res) + "), so its recovery and consensus times are at most its "
-          f"simulated time minus {th.get('hold_time', '?')} s: a convergence 'at about the "
-          "100th second' can only be seen in a run that lasts longer. Table 2's targets are "
+          f"{th.get('hold_time', '?')} s. The paper reads its times off plots ('begin to "
+          "converge'); ours are when the error is within tolerance for good, which is later. A "
+          f"UAV *stagnated* when it moved slower than {th.get('stagnation_speed', '?')} m/s "
+          f"while away from its target for {th.get('stagnation_time', '?')} s. *Arrived*: "
+          "within the arrival tolerance and slow at the end of the run. Table 2's targets are "
           "the formation itself (to 0.1 m), so a formation that has arrived is recovered.", ""]
+    if ens.failed:
+        L += [f"**{len(ens.failed)} runs failed** and are left out: "
+              + ", ".join(f"{r['scenario']} {r['algorithm']} dt {r['dt']:g} seed {r['seed']}"
+                          for r in ens.failed[:10]), ""]
 
-    L += ["## Measured results", ""]
-    for sc, path in SCENARIOS:
-        rows = [compare.row_values(R(sc, a).s) for a in compare.ALGORITHMS]
-        L += [f"### {sc} (`{path}`)", "", compare.format_table(rows, markdown=True), ""]
+    L += ["## Ensemble results", "",
+          "Over all dt and seeds of each scenario; the per-dt shares are in the claims' tables.",
+          ""]
+    all_sc = ["diamond", "diamond_crossing", "diamond_unbounded", "diamond_crossing_unbounded",
+              "diamond_literal"]
+    rows = []
+    for sc in all_sc:
+        for a in ENSEMBLE_ALGS:
+            rs = [r for d, k in ens.keys() if (r := ens.get(sc, a, d, k))]
+            if not rs:
+                continue
+            n = len(rs)
+            rows.append([sc, a, n, ensemble.share(sum(r["arrived"] == 1 for r in rs), n),
+                         ensemble.share(sum(r["uav_collision"] == 1 for r in rs), n),
+                         ensemble.share(sum(r["obstacle_collision"] == 1 for r in rs), n),
+                         ensemble.spread([r["min_separation"] for r in rs]),
+                         ensemble.spread([r["min_clearance_static"] for r in rs]),
+                         ensemble.spread([r["min_clearance_moving"] for r in rs]),
+                         ensemble.spread([r["recovery"] for r in rs], 1),
+                         ensemble.spread([r["consensus"] for r in rs], 1),
+                         ensemble.spread([r["time_at_limit"] for r in rs], 1)])
+    L += table(["scenario", "algorithm", "runs", "every UAV arrived", "UAV-UAV collision "
+                "(< 2 m)", "UAV-obstacle collision", "min separation [m]",
+                "min clearance static [m]", "min clearance moving [m]",
+                "formation recovered at t [s]", "velocity consensus at t [s]",
+                "longest time at the |u| limit [s]"], rows) + [""]
+    L += [img("ensemble_convergence_times.png", "ensemble convergence times"), "",
+          img("ensemble_literal_separation.png", "literal ensemble separation"), ""]
 
     verdicts = []
+    CH, UB, LI = SETS
 
-    # -- claim 1: A1 ----------------------------------------------------------------------------
-    def c1(sc):
-        r = R(sc, "A1")
-        near = []
-        for uid, t, p in r.stagnations():
-            c = r.obstacle_centre(FIRST_SPHERE)
-            if p is not None and c is not None and np.linalg.norm(p - c) <= STAGNATION_RADIUS:
-                near.append((uid, t, float(np.linalg.norm(p - c))))
-        stag = ", ".join(f"UAV {u} at {f(t, 1)} s, {d:.1f} m from the sphere's centre"
-                         for u, t, d in near) or "none"
-        return [(f"a UAV stagnated within {STAGNATION_RADIUS:g} m of obstacle {FIRST_SPHERE}",
-                 bool(near), f"{sc}: {stag}"),
-                ("not every UAV arrived", not r.all_arrived(), f"{sc}: {r.arrived()} arrived")]
+    def runs(sc, a):
+        return lambda d, k: ens.get(sc, a, d, k)
 
+    def per_run(sc, a, pred):
+        def fn(d, k):
+            r = ens.get(sc, a, d, k)
+            return None if r is None else pred(r)
+        return fn
+
+    def both(f1, f2):
+        def fn(d, k):
+            a, b = f1(d, k), f2(d, k)
+            return None if a is None or b is None else (a and b)
+        return fn
+
+    def close(sets_verdicts, n, what, conds, extra=""):
+        v = verdict_of(sets_verdicts["chosen"])
+        verdicts.append((n, what, v, verdict_of(sets_verdicts["unbounded"]),
+                         verdict_of(sets_verdicts["literal"])))
+        return (status_lines(conds, sets_verdicts["chosen"])
+                + ["", f"**Verdict: {v}** (chosen). Unbounded: "
+                   f"**{verdict_of(sets_verdicts['unbounded'])}**; literal: "
+                   f"**{verdict_of(sets_verdicts['literal'])}**." + extra, ""])
+
+    # -- claim 1 ------------------------------------------------------------------------------
     L += ["## Claim 1: A1 (traditional APF) stagnates near the first sphere", "",
           "> \"[the UAVs] stagnate near the first sphere obstacle on the left when the diamond "
           "formation is flying under the action of the algorithm A1. A complete and feasible "
           "trajectory from the starting point to the target point was not planned\" (Fig. 4a)", "",
-          f"**Rule** (diamond.yaml): reproduced iff some UAV stagnated within "
+          f"**Rule** (per run of the diamond scenario of each set): some UAV stagnated within "
           f"{STAGNATION_RADIUS:g} m of obstacle {FIRST_SPHERE} (Table 1's first sphere, "
-          f"{sphere_txt}) and not all UAVs arrived; refuted iff every UAV arrived (and none "
-          "stagnated there).", ""]
-    rows = []
-    for sc, _ in SCENARIOS:
-        r = R(sc, "A1")
-        st = r.stagnations()
-        rows.append([sc, r.arrived(), len(st),
-                     "; ".join(f"UAV {u} at {f(t, 1)} s" for u, t, _ in st) or "-",
-                     final_distances(r), f(r.static_clearance()), f(r.s.get("simulated_time"))])
-    L += table(["A1 run", "arrived", "stagnated", "stagnation", "final distance to target "
-                "[m]", "min clearance to static obstacles [m]", "simulated [s]"], rows) + [""]
-    conds = c1("diamond")
-    v = verdict(conds)
-    verdicts.append(("1", "A1 stagnates near the first sphere, never arrives", v))
-    note = []
-    if d1.all_arrived():
-        note.append("The classic APF of Eq. 6-10 (with the gains 1, 1 and d_o = 20 m that the "
-                    "code chooses, the paper gives none) brings every UAV to its target on "
-                    "diamond.yaml: it passes between the two cylinders, as the paper says, and "
-                    "no local minimum appears at the first sphere.")
-    lit = R("diamond_literal", "A1")
-    if not lit.all_arrived() and not lit.stagnations():
-        note.append("With the literal model the UAVs do not arrive either, but they do not "
-                    "stagnate at the sphere: they reach the targets' neighbourhood and keep "
-                    f"moving around them (final distances {final_distances(lit)} m), the "
-                    "undamped oscillation of docs/model.md item 9.")
-    L += cond_lines(conds) + ["", f"**Verdict: {v}.** " + " ".join(note),
-          "", f"The same rule on diamond_literal.yaml: **{verdict(c1('diamond_literal'))}** "
-          f"({lit.arrived()} arrived).", "",
-          img(fig_name("diamond", "A1", "fig4"), "diamond A1 trajectories"), "",
+          f"{sphere_txt}), and not every UAV arrived.", ""]
+    conds = [(f"stagnated within {STAGNATION_RADIUS:g} m of the first sphere",
+              lambda st: per_run(st[1], "A1", lambda r: r["stagnated_near_sphere"] == 1)),
+             ("not every UAV arrived", lambda st: per_run(st[1], "A1", lambda r: r["arrived"] == 0))]
+    tb, sv = claim_block(ens, conds, SETS)
+    L += tb + [""] + dist_table(ens, ["diamond", "diamond_unbounded", "diamond_literal"], ["A1"],
+                                [("n_arrived", "UAVs arrived (of 4)", 0),
+                                 ("min_clearance_static", "min clearance static [m]"),
+                                 ("time_at_limit", "longest time at the |u| limit [s]", 1)]) + [""]
+    L += close(sv, "1", "A1 stagnates near the first sphere, never arrives", conds)
+    L += [img(fig_name("diamond", "A1", "fig4"), "diamond A1 trajectories"), "",
           img(fig_name("diamond_literal", "A1", "fig4"), "diamond_literal A1 trajectories"), ""]
 
-    # -- claim 2: A2 ----------------------------------------------------------------------------
-    def c2(sc, with_moving=True):
-        r, r4 = R(sc, "A2"), R(sc, "A4")
-        conds = [("every UAV arrives", r.all_arrived(), f"{sc}: {r.arrived()}"),
-                 ("formation recovery never, or later than A4's", r.recovery() is None
-                  or later(r.recovery(), r4.recovery()),
-                  f"{sc}: A2 {f(r.recovery())} s, A4 {f(r4.recovery())} s"),
-                 ("velocity consensus never, or later than A4's", r.consensus() is None
-                  or later(r.consensus(), r4.consensus()),
-                  f"{sc}: A2 {f(r.consensus())} s, A4 {f(r4.consensus())} s")]
-        rc = R("diamond_crossing", "A2")
-        conds.append(("no UAV-obstacle collision, the moving sphere included (diamond_crossing)",
-                      (rc.collisions("uav_obstacle") == 0) if with_moving else None,
-                      f"diamond_crossing: {rc.collisions('uav_obstacle')} episodes, min clearance "
-                      f"to the moving sphere {f(rc.moving_clearance())} m"
-                      if with_moving else "the literal scenario's moving sphere stays far"))
-        return conds
+    # -- claim 2 ------------------------------------------------------------------------------
+    def later_than(sc, a, b, field):
+        def fn(d, k):
+            ra, rb = ens.get(sc, a, d, k), ens.get(sc, b, d, k)
+            if ra is None or rb is None:
+                return None
+            return ra[field] is None or tnum(ra[field]) > tnum(rb[field])
+        return fn
 
     L += ["## Claim 2: A2 (IAPF alone) reaches the targets but does not restore the formation", "",
           "> \"the four UAVs can not only avoid static obstacles but also dynamic obstacles. "
           "Finally, all UAVs can reach the target position [...] However, [they] did not quickly "
           "recover the expected formation after avoiding obstacles\" (Fig. 4b); \"The velocity "
           "components under the algorithm A2 do not completely converge\" (Fig. 6)", "",
-          "**Rule**: on diamond.yaml every UAV arrives, and A2's formation recovery and its "
-          "velocity consensus are never reached or later than A4's; on diamond_crossing.yaml no "
-          "UAV-obstacle collision (the moving sphere included).", ""]
-    rows = []
-    for sc in ("diamond", "diamond_crossing", "diamond_literal"):
-        for a in ("A2", "A4"):
-            r = R(sc, a)
-            rows.append([f"{sc} {a}", r.arrived(), f(r.recovery()), f(r.recovery_after()),
-                         f(r.consensus()), f"{r.collisions('uav_obstacle')}",
-                         f(r.moving_clearance())])
-    L += table(["run", "arrived", "formation recovered at t [s]", "after last encounter [s]",
-                "velocity consensus [s]", "UAV-obstacle collisions", "min clearance moving "
-                "[m]"], rows) + [""]
-    conds = c2("diamond")
-    v = verdict(conds)
-    verdicts.append(("2", "A2 reaches the targets, no formation recovery", v))
-    r2, r4 = R("diamond", "A2"), R("diamond", "A4")
-    note = []
-    if not later(r2.recovery(), r4.recovery()) and r2.recovery() is not None:
-        note.append(f"A2 restores the formation *earlier* than A4 ({f(r2.recovery())} s against "
-                    f"{f(r4.recovery())} s) although it has no consensus term: in this model the "
-                    "inter-UAV field (Eq. 21-24, with the attraction that vanishes at d_uij, "
-                    "docs/model.md item 4) and the velocity damping (item 9) pull the formation "
-                    "back by themselves.")
-    if later(r2.consensus(), r4.consensus()):
-        note.append(f"Its velocities agree later than A4's ({f(r2.consensus())} s against "
-                    f"{f(r4.consensus())} s), in line with the paper's Fig. 6.")
-    L += cond_lines(conds) + ["", f"**Verdict: {v}.** " + " ".join(note), "",
-                              f"The same rule on diamond_literal.yaml (without the moving-obstacle "
-                              f"condition): **{verdict(c2('diamond_literal', False))}**.", "",
-                              img(fig_name("diamond", "A2", "fig4"), "diamond A2 trajectories"),
-                              "", img(fig_name("diamond", "A2", "fig5"),
-                                      "diamond A2 relative position"), "",
-                              img("diamond_convergence_A2-A4.png", "diamond convergence"), ""]
+          "**Rule** (per run, A4 paired by dt and seed): on the diamond scenario every UAV "
+          "arrives, and A2's formation recovery and its velocity consensus are never reached or "
+          "later than A4's; on the crossing scenario no UAV-obstacle collision (the moving "
+          "sphere included).", ""]
+    conds = [("every UAV arrives", lambda st: per_run(st[1], "A2", lambda r: r["arrived"] == 1)),
+             ("formation recovery never, or later than A4's",
+              lambda st: later_than(st[1], "A2", "A4", "recovery")),
+             ("velocity consensus never, or later than A4's",
+              lambda st: later_than(st[1], "A2", "A4", "consensus")),
+             ("no UAV-obstacle collision (crossing)",
+              lambda st: per_run(st[2], "A2", lambda r: r["obstacle_collision"] == 0)
+              if st[2] else None)]
+    tb, sv = claim_block(ens, conds, SETS)
+    L += tb + [""] + dist_table(ens, ["diamond", "diamond_unbounded", "diamond_literal"],
+                                ["A2", "A4"],
+                                [("recovery", "formation recovered at t [s]", 1),
+                                 ("recovery_after", "after last encounter [s]", 1),
+                                 ("consensus", "velocity consensus [s]", 1),
+                                 ("final_formation_error", "final formation error [m]")]) + [""]
+    L += close(sv, "2", "A2 reaches the targets, no formation recovery", conds)
+    L += [img(fig_name("diamond", "A2", "fig4"), "diamond A2 trajectories"), "",
+          img(fig_name("diamond", "A2", "fig5"), "diamond A2 relative position"), "",
+          img("diamond_convergence_A2-A4.png", "diamond convergence"), ""]
 
-    # -- claim 3: A3 ----------------------------------------------------------------------------
-    def c3(sc, with_moving=True):
-        r = R(sc, "A3")
-        rc = R("diamond_crossing", "A3")
-        return [
-            ("no collision with a static obstacle (min clearance to static obstacles > 0)",
-             (r.static_clearance() or 0) > 0, f"{sc}: {f(r.static_clearance())} m"),
-            ("a UAV passes through the moving sphere on diamond_crossing (clearance <= 0)",
-             (rc.moving_clearance() is not None and rc.moving_clearance() <= 0)
-             if with_moving else None,
-             f"diamond_crossing: min clearance {f(rc.moving_clearance())} m"
-             if with_moving else "the literal scenario's moving sphere stays far"),
-            ("every UAV arrives", r.all_arrived(), f"{sc}: {r.arrived()}"),
-            (f"formation recovery at t = {A3_CLAIM_T:g} +- {BAND:g} s",
-             in_band(r.recovery(), A3_CLAIM_T), f"{sc}: {f(r.recovery())} s"),
-            (f"velocity consensus at t = {A3_CLAIM_T:g} +- {BAND:g} s",
-             in_band(r.consensus(), A3_CLAIM_T), f"{sc}: {f(r.consensus())} s")]
+    # -- claim 3 ------------------------------------------------------------------------------
+    def band(sc, a, field, centre):
+        return per_run(sc, a, lambda r: in_band(r[field], centre))
 
+    def c3(alg):
+        return [("no collision with a static obstacle",
+                 lambda st: per_run(st[1], alg, lambda r: (r["min_clearance_static"] or 0) > 0)),
+                ("a UAV inside the moving sphere (crossing, clearance <= 0)",
+                 lambda st: per_run(st[2], alg, lambda r: r["min_clearance_moving"] is not None
+                                    and r["min_clearance_moving"] <= 0) if st[2] else None),
+                ("every UAV arrives", lambda st: per_run(st[1], alg, lambda r: r["arrived"] == 1)),
+                (f"formation recovery at t = {A3_CLAIM_T:g} +- {BAND:g} s",
+                 lambda st: band(st[1], alg, "recovery", A3_CLAIM_T)),
+                (f"velocity consensus at t = {A3_CLAIM_T:g} +- {BAND:g} s",
+                 lambda st: band(st[1], alg, "consensus", A3_CLAIM_T))]
     L += ["## Claim 3: A3 (ref. [27]) avoids the static obstacles, passes through the moving "
           "one, converges at about 100 s", "",
           "> \"the four UAVs can avoid static obstacles, but the UAV4 directly passes through the "
@@ -526,225 +692,182 @@ def write_report(res, effects, figures, docs_dir, sim_version):
           "(Fig. 4c); \"begin to converge to the expected value at about the 100th second after "
           "obstacle avoidance under the algorithm A3\" (Fig. 5); \"The velocity component under "
           "the algorithm A3 starts to converge approximately at the 100th second\" (Fig. 6)", "",
-          "**Rule**: on diamond.yaml min clearance to every static obstacle > 0, every UAV "
-          f"arrives, formation recovery and velocity consensus both at t = {A3_CLAIM_T:g} +- "
-          f"{BAND:g} s (the paper reads its times off plots; ours are when the error is within "
-          "tolerance for good, which is later than where a curve 'begins to converge'); on "
-          "diamond_crossing.yaml some UAV is inside the moving sphere at some recorded time "
-          "(its min clearance <= 0). A3 is this code's reading of ref. [27] "
-          "([docs/model.md](model.md)): IAPF and consensus with unweighted inter-UAV field and "
-          "a repulsive gain that ignores the obstacle's speed.", ""]
-    rows = []
-    for sc in ("diamond", "diamond_crossing", "diamond_literal"):
-        r = R(sc, "A3")
-        rows.append([f"{sc} A3", f(r.static_clearance()), f(r.moving_clearance()),
-                     r.collisions("uav_obstacle"), r.arrived(), f(r.recovery()),
-                     f(r.recovery_after()), f(r.consensus())])
-    L += table(["run", "min clearance static [m]", "min clearance moving [m]",
-                "UAV-obstacle collisions", "arrived", "formation recovered at t [s]",
-                "after last encounter [s]", "velocity consensus [s]"], rows) + [""]
-    conds = c3("diamond")
-    v = verdict(conds)
-    verdicts.append(("3", "A3 avoids static, hits the moving sphere, converges ~100 s", v))
-    r3, r3c = R("diamond", "A3"), R("diamond_crossing", "A3")
-    note = []
-    if r3c.moving_clearance() is not None and r3c.moving_clearance() > 0:
-        note.append(f"On diamond_crossing.yaml A3 keeps {f(r3c.moving_clearance())} m from the "
-                    "moving sphere: this code's A3 drops only the obstacle-speed term of Eq. 18 "
-                    "and still repels the moving sphere like a static one, whereas the paper "
-                    "says that in [27] \"the dynamic obstacles are not considered in the "
-                    "repulsive potential field function\". The collision the paper reports "
-                    "needs an A3 that ignores moving obstacles altogether.")
-    note.append(alt_reading(r3, A3_CLAIM_T))
-    L += cond_lines(conds) + ["", f"**Verdict: {v}.** " + " ".join(note), "",
-                              f"The same rule on diamond_literal.yaml (without the moving-obstacle "
-                              f"condition): **{verdict(c3('diamond_literal', False))}**.", "",
-                              img(fig_name("diamond_crossing", "A3", "fig4"),
-                                  "diamond_crossing A3 trajectories"), "",
-                              img(fig_name("diamond", "A3", "fig5"),
-                                  "diamond A3 relative position"), "",
-                              img(fig_name("diamond", "A3", "fig6"), "diamond A3 velocity"), ""]
+          "**Rule** (per run): on the diamond scenario min clearance to every static obstacle "
+          f"> 0, every UAV arrives, formation recovery and velocity consensus both at t = "
+          f"{A3_CLAIM_T:g} +- {BAND:g} s; on the crossing scenario some UAV is inside the moving "
+          "sphere at some step (min clearance <= 0).", ""]
+    conds = c3("A3")
+    tb, sv = claim_block(ens, conds, SETS)
+    tbs, svs = claim_block(ens, c3("a3_static_repulsion"), SETS[:2])
+    L += tb + [""] + dist_table(ens, ["diamond_crossing", "diamond_crossing_unbounded"],
+                                ["A3", "a3_static_repulsion", "A4"],
+                                [("min_clearance_moving", "min clearance moving [m]"),
+                                 ("obstacle_collision", "in an obstacle (0/1)", 0)]) + [""]
+    L += dist_table(ens, ["diamond", "diamond_unbounded", "diamond_literal"], ["A3"],
+                    [("recovery", "formation recovered at t [s]", 1),
+                     ("recovery_after", "after last encounter [s]", 1),
+                     ("consensus", "velocity consensus [s]", 1)]) + [""]
+    L += close(sv, "3", "A3 avoids static, hits the moving sphere, converges ~100 s", conds)
+    L += ["The same rule for `a3_static_repulsion` (ours, the earlier reading of ref. [27]):", ""]
+    L += tbs + ["", f"Verdict for a3_static_repulsion: chosen **{verdict_of(svs['chosen'])}**, "
+                f"unbounded **{verdict_of(svs['unbounded'])}**.", ""]
+    L += [img(fig_name("diamond_crossing", "A3", "fig4"), "diamond_crossing A3 trajectories"), "",
+          img(fig_name("diamond", "A3", "fig5"), "diamond A3 relative position"), "",
+          img(fig_name("diamond", "A3", "fig6"), "diamond A3 velocity"), ""]
 
-    # -- claim 4: A4 ----------------------------------------------------------------------------
-    def c4(sc, with_moving=True):
-        r = R(sc, "A4")
-        rc = R("diamond_crossing", "A4")
-        scs = [sc] + (["diamond_crossing"] if with_moving else [])
-        uu = {s: R(s, "A4").collisions("uav_uav") for s in scs}
-        uo = {s: R(s, "A4").collisions("uav_obstacle") for s in scs}
-        return [
-            ("no UAV-UAV collision", all(v == 0 for v in uu.values()),
-             ", ".join(f"{s}: {v}" for s, v in uu.items())),
-            ("no UAV-obstacle collision", all(v == 0 for v in uo.values()),
-             ", ".join(f"{s}: {v}" for s, v in uo.items())),
-            ("the moving sphere avoided on diamond_crossing (min clearance > 0)",
-             (rc.moving_clearance() is not None and rc.moving_clearance() > 0)
-             if with_moving else None,
-             f"diamond_crossing: {f(rc.moving_clearance())} m" if with_moving
-             else "the literal scenario's moving sphere stays far"),
-            ("every UAV arrives", all(R(s, "A4").all_arrived() for s in scs),
-             ", ".join(f"{s}: {R(s, 'A4').arrived()}" for s in scs)),
-            (f"formation recovery at t = {A4_CLAIM_T:g} +- {BAND:g} s",
-             in_band(r.recovery(), A4_CLAIM_T), f"{sc}: {f(r.recovery())} s"),
-            (f"velocity consensus at t = {A4_CLAIM_T:g} +- {BAND:g} s",
-             in_band(r.consensus(), A4_CLAIM_T), f"{sc}: {f(r.consensus())} s")]
-
+    # -- claim 4 ------------------------------------------------------------------------------
+    def pair_pred(st, pred):
+        f1 = per_run(st[1], "A4", pred)
+        return both(f1, per_run(st[2], "A4", pred)) if st[2] else f1
     L += ["## Claim 4: A4 (Eq. 27) avoids every obstacle without collisions and converges at "
           "about 80 s", "",
           "> \"All four UAVs can safely evade static and dynamic obstacles. The UAVs can quickly "
           "return to the expected formation [...] the UAVs reach the target point smoothly "
-          "without collisions between UAVs\" (Fig. 4d); \"begin to converge to the expected value "
-          "at about the 80th second after obstacle avoidance under the algorithm A4\" (Fig. 5, "
-          "and Fig. 6 for the velocities)", "",
-          "**Rule**: on diamond.yaml and diamond_crossing.yaml no UAV-UAV collision (closer than "
-          f"{th.get('uav_separation', th.get('safety_distance', 'safety.uav_separation'))} m), "
-          "no UAV-obstacle collision, min clearance to the moving sphere > 0 (crossing), every "
-          f"UAV arrives; on diamond.yaml formation recovery and velocity consensus both at "
-          f"t = {A4_CLAIM_T:g} +- {BAND:g} s.", ""]
-    rows = []
-    for sc in ("diamond", "diamond_crossing", "diamond_literal"):
-        r = R(sc, "A4")
-        rows.append([f"{sc} A4", r.collisions("uav_uav"), r.collisions("uav_obstacle"),
-                     f(compare.num((r.s.get("min_separation") or {}).get("distance"))),
-                     f(r.static_clearance()), f(r.moving_clearance()), r.arrived(),
-                     f(r.recovery()), f(r.recovery_after()), f(r.consensus())])
-    L += table(["run", "UAV-UAV collisions", "UAV-obstacle collisions", "min separation [m]",
-                "min clearance static [m]", "min clearance moving [m]", "arrived",
-                "formation recovered at t [s]", "after last encounter [s]",
-                "velocity consensus [s]"], rows) + [""]
-    conds = c4("diamond")
-    v = verdict(conds)
-    verdicts.append(("4", "A4 avoids all obstacles, no collisions, converges ~80 s", v))
-    r4 = R("diamond", "A4")
-    note = []
-    early = [name for name, t in (("formation recovery", r4.recovery()),
-                                  ("velocity consensus", r4.consensus()))
-             if t is not None and t < A4_CLAIM_T - BAND]
-    if early:
-        note.append(f"The {' and '.join(early)} fail{'s' if len(early) == 1 else ''} by being "
-                    f"*earlier* than the paper's ~{A4_CLAIM_T:g} s. The absolute times depend on "
-                    "the tolerances above and on the scenario's choices (speed limit, field length "
-                    "unit, damping), so they compare with the paper's only roughly; the order "
-                    "between algorithms (claim 5) is the sharper test.")
-    note.append(alt_reading(r4, A4_CLAIM_T))
-    L += cond_lines(conds) + ["", f"**Verdict: {v}.** " + " ".join(note), "",
-                              f"The same rule on diamond_literal.yaml alone (without the "
-                              f"crossing scenario): **{verdict(c4('diamond_literal', False))}**.",
-                              "", img(fig_name("diamond", "A4", "fig4"),
-                                      "diamond A4 trajectories"), "",
-                              img(fig_name("diamond_crossing", "A4", "fig4"),
-                                  "diamond_crossing A4 trajectories"), "",
-                              img(fig_name("diamond", "A4", "fig5"),
-                                  "diamond A4 relative position"), "",
-                              img(fig_name("diamond", "A4", "fig6"), "diamond A4 velocity"), "",
-                              img(fig_name("diamond", "A4", "metrics"), "diamond A4 metrics"), ""]
+          "without collisions between UAVs\" (Fig. 4d); \"begin to converge to the expected "
+          "value at about the 80th second after obstacle avoidance under the algorithm A4\" "
+          "(Fig. 5, and Fig. 6 for the velocities)", "",
+          "**Rule** (per (dt, seed): the diamond run and the crossing run): no UAV-UAV collision "
+          "(closer than 2 m), no UAV-obstacle collision, every UAV arrives, in both; min "
+          "clearance to the moving sphere > 0 (crossing); on the diamond scenario formation "
+          f"recovery and velocity consensus both at t = {A4_CLAIM_T:g} +- {BAND:g} s.", ""]
+    conds = [("no UAV-UAV collision", lambda st: pair_pred(st, lambda r: r["uav_collision"] == 0)),
+             ("no UAV-obstacle collision",
+              lambda st: pair_pred(st, lambda r: r["obstacle_collision"] == 0)),
+             ("the moving sphere avoided (crossing)",
+              lambda st: per_run(st[2], "A4", lambda r: (r["min_clearance_moving"] or 0) > 0)
+              if st[2] else None),
+             ("every UAV arrives", lambda st: pair_pred(st, lambda r: r["arrived"] == 1)),
+             (f"formation recovery at t = {A4_CLAIM_T:g} +- {BAND:g} s",
+              lambda st: band(st[1], "A4", "recovery", A4_CLAIM_T)),
+             (f"velocity consensus at t = {A4_CLAIM_T:g} +- {BAND:g} s",
+              lambda st: band(st[1], "A4", "consensus", A4_CLAIM_T))]
+    tb, sv = claim_block(ens, conds, SETS)
+    L += tb + [""] + dist_table(ens, ["diamond", "diamond_crossing", "diamond_unbounded",
+                                      "diamond_crossing_unbounded", "diamond_literal"], ["A4"],
+                                [("min_separation", "min separation [m]"),
+                                 ("recovery", "formation recovered at t [s]", 1),
+                                 ("consensus", "velocity consensus [s]", 1),
+                                 ("final_formation_error", "final formation error [m]"),
+                                 ("time_at_limit", "longest time at the |u| limit [s]", 1)]) + [""]
+    L += close(sv, "4", "A4 avoids all obstacles, no collisions, converges ~80 s", conds)
+    L += [img(fig_name("diamond", "A4", "fig4"), "diamond A4 trajectories"), "",
+          img(fig_name("diamond_crossing", "A4", "fig4"), "diamond_crossing A4 trajectories"), "",
+          img(fig_name("diamond", "A4", "fig5"), "diamond A4 relative position"), "",
+          img(fig_name("diamond", "A4", "fig6"), "diamond A4 velocity"), "",
+          img(fig_name("diamond", "A4", "metrics"), "diamond A4 metrics"), ""]
 
-    # -- claim 5: A4 faster than A3 ---------------------------------------------------------------
-    def c5(sc):
-        r3, r4 = R(sc, "A3"), R(sc, "A4")
-        return [("A4's formation recovery earlier than A3's", later(r3.recovery(), r4.recovery()),
-                 f"{sc}: A4 {f(r4.recovery())} s, A3 {f(r3.recovery())} s"),
-                ("A4's velocity consensus earlier than A3's",
-                 later(r3.consensus(), r4.consensus()),
-                 f"{sc}: A4 {f(r4.consensus())} s, A3 {f(r3.consensus())} s")]
-
+    # -- claim 5 ------------------------------------------------------------------------------
+    def earlier(sc, field):
+        def fn(d, k):
+            r4, r3 = ens.get(sc, "A4", d, k), ens.get(sc, "A3", d, k)
+            if r4 is None or r3 is None:
+                return None
+            return tnum(r4[field]) < tnum(r3[field])
+        return fn
     L += ["## Claim 5: A4 converges faster than A3", "",
           "> \"the algorithm in this paper converges faster than the algorithm in [27]\" "
           "(Fig. 6; Fig. 5: \"the introduction of communication weights in the potential field "
           "function between UAVs can speed up the convergence\")", "",
-          "**Rule** (diamond.yaml): A4's formation recovery time and velocity consensus time are "
-          "both earlier than A3's ('never' counts as infinitely late; never for both is not "
-          "earlier).", ""]
+          "**Rule** (per (dt, seed), A4 and A3 from the same starts, on the diamond scenario): "
+          "A4's formation recovery and its velocity consensus are both earlier than A3's "
+          "('never' counts as infinitely late; never for both is not earlier).", ""]
+    conds = [("A4's formation recovery earlier", lambda st: earlier(st[1], "recovery")),
+             ("A4's velocity consensus earlier", lambda st: earlier(st[1], "consensus"))]
+    tb, sv = claim_block(ens, conds, SETS)
     rows = []
-    for sc in ("diamond", "diamond_crossing", "diamond_literal"):
-        r3, r4 = R(sc, "A3"), R(sc, "A4")
-        rows.append([sc, f(r3.recovery()), f(r4.recovery()), f(r3.recovery_after()),
-                     f(r4.recovery_after()), f(r3.consensus()), f(r4.consensus())])
-    L += table(["scenario", "A3 formation recovered [s]", "A4 formation recovered [s]",
-                "A3 after encounter [s]", "A4 after encounter [s]", "A3 velocity consensus [s]",
-                "A4 velocity consensus [s]"], rows) + [""]
-    conds = c5("diamond")
-    v = verdict(conds)
-    verdicts.append(("5", "A4 converges faster than A3", v))
-    r3, r4 = R("diamond", "A3"), R("diamond", "A4")
-    note = []
-    if None not in (r3.recovery(), r4.recovery(), r3.consensus(), r4.consensus()):
-        note.append(f"On diamond.yaml A4 recovers the formation {r4.recovery() - r3.recovery():+.2f}"
-                    f" s and reaches velocity consensus {r4.consensus() - r3.consensus():+.2f} s "
-                    "relative to A3 (negative: A4 earlier). In this code A3 and A4 differ only "
-                    "in the inter-UAV field's weights (1 instead of a_ij = 2) and in the "
-                    "obstacle-speed term of Eq. 18 (docs/model.md).")
-    L += cond_lines(conds) + ["", f"**Verdict: {v}.** " + " ".join(note), "",
-                              f"The same rule on diamond_crossing.yaml: "
-                              f"**{verdict(c5('diamond_crossing'))}**; on diamond_literal.yaml: "
-                              f"**{verdict(c5('diamond_literal'))}**.", "",
-                              img("diamond_convergence_A2-A4.png", "diamond convergence"), ""]
+    for sc in ("diamond", "diamond_crossing", "diamond_unbounded", "diamond_crossing_unbounded",
+               "diamond_literal"):
+        cells = []
+        for field in ("recovery", "consensus"):
+            pairs = [(r4[field], r3[field]) for d, k in ens.keys()
+                     if (r4 := ens.get(sc, "A4", d, k)) and (r3 := ens.get(sc, "A3", d, k))
+                     and r4[field] is not None and r3[field] is not None]
+            n_all = len([1 for d, k in ens.keys() if ens.get(sc, "A4", d, k)])
+            m, lo, hi = ensemble.bootstrap_mean_diff(pairs)
+            cells.append(f"{m:+.2f} [{lo:+.2f}, {hi:+.2f}] (n = {len(pairs)} of {n_all})"
+                         if pairs else f"- (n = 0 of {n_all})")
+        rows.append([sc] + cells)
+    L += tb + ["", "Mean paired difference A4 - A3 (negative: A4 earlier) over the runs where "
+               "both converged, with its 95 % bootstrap interval:", ""]
+    L += table(["scenario", "formation recovery A4 - A3 [s]", "velocity consensus A4 - A3 [s]"],
+               rows) + [""]
+    L += close(sv, "5", "A4 converges faster than A3", conds)
+    L += [img("diamond_convergence_A2-A4.png", "diamond convergence"), ""]
 
-    # -- claim 6: Fig. 6 fluctuations -------------------------------------------------------------
-    L += ["## Claim 6: A2's and A4's velocities fluctuate when the moving obstacle is near, "
-          "A3's do not (Fig. 6)", "",
+    # -- claim 6 ------------------------------------------------------------------------------
+    def vc(st, alg, pred):
+        return per_run(st[2], alg, lambda r: None if r["velocity_change"] is None
+                       else pred(r["velocity_change"])) if st[2] else None
+
+    def a4_largest(st):
+        if not st[2]:
+            return None
+
+        def fn(d, k):
+            v = [ens.get(st[2], a, d, k) for a in ("A2", "A3", "A4")]
+            if any(r is None or r["velocity_change"] is None for r in v):
+                return None
+            return v[2]["velocity_change"] > max(v[0]["velocity_change"], v[1]["velocity_change"])
+        return fn
+    L += ["## Claim 6: A2's and A4's velocities fluctuate when the moving obstacle is near, A3's "
+          "do not (Fig. 6)", "",
           "> \"the velocity curves under algorithms A2 and A4 fluctuate when the dynamic obstacle "
           "moves near the UAV, and the velocity change under this algorithm [A4] is more severe "
           "than other algorithms [...] However, the velocity curve under the algorithm A3 does "
           "not show a certain degree of fluctuation\" (Fig. 6)", "",
-          "This cannot be tested on diamond.yaml: there the moving sphere never comes within "
-          "the encounter distance of a UAV (closest approach "
-          + ", ".join(f"{a} {f(R('diamond', a).moving_clearance())} m" for a in ("A2", "A3", "A4"))
-          + "), so no velocity curve can react to it. diamond_crossing.yaml differs from "
-          "diamond.yaml only in the moving sphere's path, and the fields are zero beyond their "
-          "range, so both runs of an algorithm are identical until the sphere comes near: the "
-          "difference of their velocities is the sphere's effect.", "",
-          "**Rule** (diamond_crossing.yaml against diamond.yaml, per algorithm): the *velocity "
-          "change* is the largest `||v_crossing(t) - v_diamond(t)||` over the UAVs and the "
-          "window from the first recorded time the moving sphere is within the encounter "
-          f"distance of a UAV to {WINDOW_TAIL:g} s after the last. A2 and A4 fluctuate: change "
-          f">= {FLUCTUATION:g} m/s (10 % of v_max); A3 does not: change < {FLUCTUATION:g} m/s; "
-          "and A4's change is the largest of the three.", ""]
-    rows = []
-    for a in ("A2", "A3", "A4"):
-        e = effects.get(a)
-        rc = R("diamond_crossing", a)
-        if e:
-            rows.append([a, f"{e['window'][0]:.2f} - {e['window'][1]:.2f}", f"{e['before']:.3f}",
-                         f"{e['peak']:.2f}", f"{e['time']:.2f}", f"UAV {e['uav']}",
-                         f(rc.moving_clearance())])
-        else:
-            rows.append([a, "never near", "-", "-", "-", "-", f(rc.moving_clearance())])
-    L += table(["algorithm", "window [s]", "change before the window [m/s]",
-                "velocity change [m/s]", "at t [s]", "UAV", "min clearance moving [m]"],
-               rows) + [""]
-    pk = {a: (effects[a]["peak"] if effects.get(a) else None) for a in ("A2", "A3", "A4")}
-    conds = [("A2's velocities fluctuate", None if pk["A2"] is None else pk["A2"] >= FLUCTUATION,
-              f"{f(pk['A2'], 2, 'n/a')} m/s"),
-             ("A4's velocities fluctuate", None if pk["A4"] is None else pk["A4"] >= FLUCTUATION,
-              f"{f(pk['A4'], 2, 'n/a')} m/s"),
-             ("A3's velocities do not", None if pk["A3"] is None else pk["A3"] < FLUCTUATION,
-              f"{f(pk['A3'], 2, 'n/a')} m/s"),
-             ("A4's change is the largest",
-              None if None in pk.values() else pk["A4"] > max(pk["A2"], pk["A3"]),
-              ", ".join(f"{a} {f(p, 2, 'n/a')}" for a, p in pk.items()))]
-    v = verdict(conds)
-    verdicts.append(("6", "Fig. 6: A2, A4 fluctuate near the moving obstacle, A3 does not", v))
-    note = []
-    if pk["A3"] is not None and pk["A3"] >= FLUCTUATION:
-        smallest = None not in pk.values() and pk["A3"] < min(pk["A2"], pk["A4"])
-        note.append(f"A3's velocities change by {pk['A3']:.2f} m/s because this A3 still "
-                    "repels the moving sphere (claim 3)" + (
-                        "; its change is the smallest of the three, consistent with a repulsive "
-                        "gain that ignores the obstacle's speed." if smallest else "."))
-    if None not in pk.values() and pk["A4"] <= max(pk["A2"], pk["A3"]):
-        big = max(("A2", "A3"), key=lambda a: pk[a])
-        note.append(f"{big}'s change ({pk[big]:.2f} m/s) exceeds A4's ({pk['A4']:.2f} m/s).")
-    L += cond_lines(conds) + ["", f"**Verdict: {v}** (on diamond_crossing.yaml; not testable on "
-                              "diamond.yaml). " + " ".join(note), "",
-                              img("diamond_crossing_moving_obstacle_effect.png",
-                                  "moving obstacle effect"), ""]
+          "The crossing scenario differs from the diamond only in the moving sphere's path, and "
+          "the fields are zero beyond their range, so the two runs of the same (algorithm, dt, "
+          "seed) are identical until the sphere comes near: the difference of their velocities "
+          "is the sphere's effect. The *velocity change* is the largest "
+          "`||v_crossing(t) - v_diamond(t)||` over the UAVs and the window from the first "
+          "recorded time the moving sphere is within the encounter distance of a UAV to "
+          f"{WINDOW_TAIL:g} s after the last (before the window it is "
+          + ensemble.spread([r["velocity_change_before"] for r in ens.rows
+                             if r["velocity_change_before"] is not None], 3)
+          + " m/s over all runs).", "",
+          f"**Rule** (per run of the crossing scenario): A2 and A4 fluctuate: change >= "
+          f"{FLUCTUATION:g} m/s (10 % of v_max); A3 does not: change < {FLUCTUATION:g} m/s; and "
+          "A4's change is the largest of the three (paired).", ""]
+    conds = [("A2's velocities fluctuate", lambda st: vc(st, "A2", lambda x: x >= FLUCTUATION)),
+             ("A4's velocities fluctuate", lambda st: vc(st, "A4", lambda x: x >= FLUCTUATION)),
+             ("A3's velocities do not", lambda st: vc(st, "A3", lambda x: x < FLUCTUATION)),
+             ("A4's change is the largest", a4_largest)]
+    tb, sv = claim_block(ens, conds, SETS[:2])
+    sv["literal"] = [None] * len(conds)
+    L += tb + [""] + dist_table(ens, ["diamond_crossing", "diamond_crossing_unbounded"],
+                                ["A2", "A3", "a3_static_repulsion", "A4"],
+                                [("velocity_change", "velocity change [m/s]")]) + [""]
+    L += close(sv, "6", "Fig. 6: A2, A4 fluctuate near the moving obstacle, A3 does not", conds,
+               " (not testable on the literal set: its moving sphere never comes near)")
+    L += [img("diamond_crossing_moving_obstacle_effect.png", "moving obstacle effect"), ""]
     for a in ("A2", "A3", "A4"):
         L += [img(fig_name("diamond_crossing", a, "fig6"), f"diamond_crossing {a} velocity"), ""]
 
-    # -- summary, discussion, figure index --------------------------------------------------------
-    L += ["## Verdicts", ""] + table(["claim", "what", "verdict"],
-                                     [[n, w, f"**{v}**"] for n, w, v in verdicts]) + [""]
+    # -- the ranking on random missions -----------------------------------------------------------
+    L += ["## The paper's ranking of A1-A4 across random missions", "",
+          "§5.2 ranks the four algorithms: A1 does not reach the targets, A2 reaches them but does "
+          "not restore the formation, A3 restores it slowly and does not avoid moving obstacles, "
+          "A4 does everything. Tested on the random missions of `tools/missions.py` "
+          f"(missions 0-{rank_meta['count'] - 1} of seed {rank_meta['seed']}: 3-25 UAVs, 0-30 "
+          "static and 0-3 moving obstacles, the envelope of docs/robustness.md; runs of the "
+          "mission's fixed duration, route / v_max x 3 + 60 s, no stop at arrival), every "
+          "mission under all four algorithms, so the comparison is paired. The first table per setting gives each algorithm's shares (Wilson 95 %); the "
+          "second the paired difference A4 - X of each share in percentage points and of the "
+          "arrival time, with a 95 % bootstrap interval over the missions (2000 resamples): "
+          "*A4 better* / *A4 worse* when the interval excludes 0, *not resolved* otherwise "
+          "(arrival time: positive when A4 arrives later). *Every UAV arrived*: at the end of "
+          "the run; *formation restored*: the largest formation error over the edges at the end "
+          "is within the tolerance (2 m).", ""]
+    rank_calls = {}
+    for setting, _ in RANKING_SETTINGS:
+        tl, calls, n = ranking_tables(ranking, setting)
+        rank_calls[setting] = calls
+        L += [f"### Missions, |u| {'<= 2 g (as the shipped scenarios)' if setting == '2 g' else 'unbounded (1e6 m/s², as the paper and docs/robustness.md)'}",
+              ""] + tl
+    L += ["## Verdicts", ""] + table(
+        ["claim", "what", "chosen (2 g)", "unbounded", "literal"],
+        [[n, w, f"**{v}**", f"{u}", f"{li}"] for n, w, v, u, li in verdicts]) + [""]
+
     L += ["## Discussion", ""]
     disc = os.path.join(ROOT, "docs", "reproduction_discussion.md")
     if os.path.isfile(disc):
@@ -753,6 +876,14 @@ def write_report(res, effects, figures, docs_dir, sim_version):
     else:
         L += ["*(No discussion yet: it is read from `docs/reproduction_discussion.md`, which "
               "regeneration never overwrites.)*", ""]
+
+    L += ["## The unperturbed runs", "",
+          f"The figures above are of the unperturbed runs (the scenario files as they are, their "
+          f"dt, {ensemble.DURATION:g} s, no stop at arrival); their numbers:", ""]
+    for sc, path in SCENARIOS:
+        rows = [compare.row_values(R(sc, a).s) for a in compare.ALGORITHMS
+                if (sc, a) in res]
+        L += [f"### {sc} (`{path}`)", "", compare.format_table(rows, markdown=True), ""]
     L += ["## All figures", "",
           "Per run: `fig4_trajectories` (3D and top view, obstacles to scale; the moving sphere "
           "and the UAVs at the same few times), `fig5_relative_position` (every pair's distance "
@@ -781,6 +912,11 @@ def _plot_job(job):
     return plot_run.plot(*job)
 
 
+# PNGs in docs/figures/ that this tool writes (and so may replace); every other file there is
+# left alone (docs/figures/performance_scaling.png belongs to docs/performance.md).
+OWN_PREFIXES = ("diamond_", "ensemble_")
+
+
 def main(argv=None):
     doc_head, doc_rest = __doc__.split("\n\n", 1)
     ap = argparse.ArgumentParser(description=doc_head, epilog=doc_rest,
@@ -789,7 +925,17 @@ def main(argv=None):
     ap.add_argument("--docs", metavar="DIR", default=os.path.join(ROOT, "docs"),
                     help="where reproduction.md and figures/ go (default: docs/)")
     ap.add_argument("--runs", metavar="DIR", default=os.path.join(ROOT, "out", "reproduce"),
-                    help="run directories (default: out/reproduce/)")
+                    help="run directories and the ensemble CSVs (default: out/reproduce/)")
+    ap.add_argument("--seeds", type=int, default=ensemble.SEEDS,
+                    help=f"perturbed starts per scenario, algorithm and dt (default "
+                         f"{ensemble.SEEDS})")
+    ap.add_argument("--missions", type=int, default=300,
+                    help="random missions for the ranking (default 300)")
+    ap.add_argument("--mission-seed", type=int, default=2026)
+    ap.add_argument("--reuse", action="store_true",
+                    help="read RUNS/ensemble.csv and RUNS/ranking.csv from an earlier run "
+                         "instead of running the ensembles again")
+    ap.add_argument("--jobs", type=int, default=0, help="parallel iapf_sim runs (default: cores)")
     args = ap.parse_args(argv)
     try:
         sim = compare.resolve_sim(args.sim)
@@ -798,20 +944,53 @@ def main(argv=None):
         return 2
     version = subprocess.run([sim, "--version"], stdout=subprocess.PIPE, text=True).stdout.strip()
 
+    # The unperturbed runs, for the figures: fixed length, like the ensembles.
+    fixed = ["--set", "stop.when_all_arrived=false", "--duration", repr(ensemble.DURATION)]
     res = {}
     for sc, path in SCENARIOS:
         results = compare.run_all(os.path.join(ROOT, path), sim, os.path.join(args.runs, sc),
-                                  compare.ALGORITHMS)
+                                  compare.ALGORITHMS, extra=fixed)
         for a, run_dir, summary, failure in results:
             if failure:
                 print(f"reproduce: {sc} {a}: {failure}", file=sys.stderr)
                 return 1
             res[(sc, a)] = Result(sc, a, run_dir, summary)
 
+    os.makedirs(args.runs, exist_ok=True)
+    ens_csv = os.path.join(args.runs, "ensemble.csv")
+    rank_csv = os.path.join(args.runs, "ranking.csv")
+    if args.reuse and os.path.isfile(ens_csv) and os.path.isfile(rank_csv):
+        ens_rows = ensemble.read_csv(ens_csv)
+        with open(rank_csv) as fh:
+            rank_rows = list(csv.DictReader(fh))
+    else:
+        print(f"reproduce: ensembles, {args.seeds} seeds", file=sys.stderr)
+        ens_rows = ensemble.run_ensemble(sim, seeds=args.seeds, jobs=args.jobs)
+        ensemble.write_csv(ens_rows, ens_csv)
+        ens_rows = ensemble.read_csv(ens_csv)  # the same numbers as a reused file
+        rank_rows = []
+        for setting, extra in RANKING_SETTINGS:
+            print(f"reproduce: ranking, {args.missions} missions, {setting}", file=sys.stderr)
+            for r in ensemble.run_missions(sim, args.missions, args.mission_seed, PAPER_ALGS,
+                                           extra, jobs=args.jobs):
+                r["setting"] = setting
+                rank_rows.append(r)
+        fields = ["setting"] + missions.RESULT_FIELDS
+        with open(rank_csv, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(rank_rows)
+        with open(rank_csv) as fh:
+            rank_rows = list(csv.DictReader(fh))
+    ens = Ensemble(ens_rows)
+    rank_meta = {"count": len({r["mission"] for r in rank_rows}) or args.missions,
+                 "seed": args.mission_seed}
+
     fig_dir = os.path.join(args.docs, "figures")
     os.makedirs(fig_dir, exist_ok=True)
     for old in glob.glob(os.path.join(fig_dir, "*.png")):
-        os.remove(old)
+        if os.path.basename(old).startswith(OWN_PREFIXES):
+            os.remove(old)
     jobs = [(res[(sc, a)].dir, fig_dir, None, f"{sc}_{a}_", keys)
             for sc, _ in SCENARIOS for a, keys in FIGURE_PLAN[sc].items()]
     try:
@@ -826,21 +1005,26 @@ def main(argv=None):
         else:
             for job in jobs:
                 _plot_job(job)
-        effects = {a: moving_effect(res[("diamond", a)], res[("diamond_crossing", a)])
+        effects = {a: ensemble.moving_effect(res[("diamond_crossing", a)].run,
+                                             res[("diamond", a)].run)
                    for a in ("A2", "A3", "A4")}
         convergence_figure(res, "diamond", os.path.join(fig_dir, "diamond_convergence_A2-A4.png"))
         moving_effect_figure(res, effects, os.path.join(
             fig_dir, "diamond_crossing_moving_obstacle_effect.png"))
+        ensemble_figure(ens, os.path.join(fig_dir, "ensemble_convergence_times.png"))
+        literal_figure(ens, os.path.join(fig_dir, "ensemble_literal_separation.png"))
     except plot_run.InputError as e:
         print(f"reproduce: error: {e}", file=sys.stderr)
         return 1
-    figures = sorted(os.path.basename(p) for p in glob.glob(os.path.join(fig_dir, "*.png")))
-    verdicts = write_report(res, effects, figures, args.docs, version)
+    figures = sorted(os.path.basename(p) for p in glob.glob(os.path.join(fig_dir, "*.png"))
+                     if os.path.basename(p).startswith(OWN_PREFIXES))
+    verdicts = write_report(res, ens, rank_rows, rank_meta, effects, figures, args.docs,
+                            version, args)
     print(f"reproduce: wrote {os.path.relpath(os.path.join(args.docs, 'reproduction.md'))} and "
           f"{len(figures)} figures", file=sys.stderr)
-    for n, w, v in verdicts:
-        print(f"claim {n}: {v}: {w}")
-    return 0
+    for n, w, v, u, li in verdicts:
+        print(f"claim {n}: {v} (unbounded: {u}, literal: {li}): {w}")
+    return 1 if ens.failed else 0
 
 
 if __name__ == "__main__":

@@ -9,7 +9,8 @@
 #                      run directory without pairs.csv gives exit 2 and a message naming it
 #   python.compare     one table, 4 rows, values equal to the summary.json files; exit 0 when
 #                      no UAV arrives, 1 when a simulation fails, 2 without iapf_sim
-#   python.reproduce   tools/reproduce.py into the build tree: 6 claims, 6 verdicts, figures
+#   python.reproduce   tools/reproduce.py into the build tree, tiny ensembles: 6 claims, 6
+#                      verdicts, intervals, figures; a foreign PNG survives; git status unchanged
 # Run them alone with `ctest -L python`.
 
 if(NOT TARGET iapf_sim)
@@ -55,7 +56,7 @@ add_test(NAME python.reproduce
   COMMAND "${Python3_EXECUTABLE}" "${_iapf_py_dir}/test_reproduce.py"
           $<TARGET_FILE:iapf_sim> "${_iapf_py_out}/reproduce")
 set_tests_properties(python.reproduce PROPERTIES
-  LABELS python TIMEOUT 300 SKIP_RETURN_CODE 77
+  LABELS python TIMEOUT 600 SKIP_RETURN_CODE 77
   FIXTURES_REQUIRED iapf_python_venv)
 
 #   python.replay      tools/replay.py on the diamond in headless chromium (the test runs
