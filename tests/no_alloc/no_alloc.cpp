@@ -166,7 +166,8 @@ bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend
 int main() {
   bool ok = true;
   for (auto a : {iapf::Algorithm::classic_apf, iapf::Algorithm::iapf, iapf::Algorithm::ref27,
-                 iapf::Algorithm::iapf_consensus, iapf::Algorithm::robust}) {
+                 iapf::Algorithm::iapf_consensus, iapf::Algorithm::robust,
+                 iapf::Algorithm::ref27_static_repulsion}) {
     ok &=
         check<double>("diamond, double, closed form, closest point", diamond<double>(),
                       iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point, a);

@@ -236,12 +236,12 @@ template <class S>
 bool run(const char* scalar) {
   bool ok = true;
   for (auto a : {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27,
-                 Algorithm::iapf_consensus, Algorithm::robust})
+                 Algorithm::iapf_consensus, Algorithm::robust, Algorithm::ref27_static_repulsion})
     for (auto rule : {SurfacePointRule::closest_point, SurfacePointRule::centre_line}) {
       const char* rule_name = rule == SurfacePointRule::closest_point ? "closest" : "centre";
       const Counts f = fly_diamond<S>(a, rule, 1200);  // 60 s: past the first obstacles
       const Counts e = edge_cases<S>(a, rule);
-      const bool consensus = a == Algorithm::ref27 || a == Algorithm::iapf_consensus ||
+      const bool consensus = iapf::is_ref27(a) || a == Algorithm::iapf_consensus ||
                              a == Algorithm::robust;
       // A1 (classic APF) has neither an inter-UAV field nor a +infinity region.
       const bool classic = a == Algorithm::classic_apf;

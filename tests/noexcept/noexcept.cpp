@@ -116,8 +116,9 @@ void run_invalid() {
 }  // namespace
 
 int main() {
-  for (iapf::Algorithm a : {iapf::Algorithm::classic_apf, iapf::Algorithm::iapf,
-                            iapf::Algorithm::ref27, iapf::Algorithm::iapf_consensus}) {
+  for (iapf::Algorithm a :
+       {iapf::Algorithm::classic_apf, iapf::Algorithm::iapf, iapf::Algorithm::ref27,
+        iapf::Algorithm::iapf_consensus, iapf::Algorithm::ref27_static_repulsion}) {
     run_valid<float>(a);
     run_valid<double>(a);
   }

@@ -441,14 +441,20 @@ TEST_CASE("step invariants, float and double, robust (ours)", "[property]") {
   check_step_invariants<float>(Algorithm::robust);
   check_step_invariants<double>(Algorithm::robust);
 }
+TEST_CASE("step invariants, float and double, a3_static_repulsion (ours)", "[property]") {
+  check_step_invariants<float>(Algorithm::ref27_static_repulsion);
+  check_step_invariants<double>(Algorithm::ref27_static_repulsion);
+}
 TEST_CASE("barrier pushes outward with max_acceleration, float", "[property]") {
   for (Algorithm a :
-       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus})
+       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus,
+        Algorithm::ref27_static_repulsion})
     check_barrier_direction<float>(a);
 }
 TEST_CASE("barrier pushes outward with max_acceleration, double", "[property]") {
   for (Algorithm a :
-       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus})
+       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus,
+        Algorithm::ref27_static_repulsion})
     check_barrier_direction<double>(a);
 }
 TEST_CASE("invalid configuration throws naming every field", "[property]") {
