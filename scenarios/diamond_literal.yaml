@@ -1,6 +1,8 @@
-# The diamond scenario (scenarios/diamond.yaml) with the model read literally: every "deviation"
-# of diamond.yaml set back to the paper's text. Kept to show what the literal reading does (see
-# docs/model.md): the UAVs orbit their targets at speed and never come to rest.
+# The diamond scenario (scenarios/diamond.yaml) with the model read literally: every key marked
+# "deviation" in diamond.yaml (docs/model.md deviations 4, 5, 8, 9 and 10) set back to the paper's
+# text, and no acceleration limit. Kept to show what the literal reading does (see docs/model.md
+# and docs/reproduction.md): the UAVs never come to rest, and the run is chaotic (collisions in
+# most perturbed runs at dt <= 0.025 s).
 #
 # §5.1 of the paper: four UAVs in a diamond fly from Table 2's start points to its targets past
 # 2 cylinders, 2 hemispheres, 4 static spheres and 1 moving sphere (Table 1).
