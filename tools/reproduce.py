@@ -530,9 +530,10 @@ def write_report(res, ens, ranking, rank_meta, effects, figures, docs_dir, sim_v
           "* **literal**: [`scenarios/diamond_literal.yaml`](../scenarios/diamond_literal.yaml), "
           "diamond.yaml with the model deviations 4, 5, 8, 9 and 10 of docs/model.md set back to "
           "the printed text and no acceleration limit. It keeps the choices the paper does not "
-          "make (obstacle sizes, `d_omin`, `d_omax`, `d_umin`, `d_umax`, `v_max`, dt) and the "
-          "deviations without which nothing can be computed (1-3, 6-7, 11-15). It has no "
-          "crossing variant, so the moving-obstacle conditions are n/a there.", "",
+          "make (obstacle sizes, `d_omin`, `d_omax`, `d_umin`, `d_umax`, `v_max`, dt) and "
+          "deviations 1-3, 6-7 and 11-17 (most have no computable literal reading; for 6 it "
+          "keeps the closest surface point as `x_op`). It has no crossing variant, so the "
+          "moving-obstacle conditions are n/a there.", "",
           "Algorithms: A1-A4 of §5.2 (`controller.hpp`; A3 is ref. [27] as the paper describes "
           "it: the inter-UAV field without `a_ij`, Eq. 18 without `v_o`, and **no repulsion from "
           "moving obstacles**, since \"the dynamic obstacles are not considered in the repulsive "
