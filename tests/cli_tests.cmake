@@ -124,8 +124,8 @@ iapf_cli_test(cli.metrics.stagnation run $<TARGET_FILE:iapf_sim> "${_cli_one}"
               -- --set dynamics.max_speed=0.01 --set "uavs[0].velocity=[0,0,0]"
                  --set metrics.stagnation_time=2
                  --record-interval 0)
-# The paper's two diamond scenarios, every step recorded, with A4 and with A3 (whose repulsion
-# ignores the obstacle speed).
+# The paper's two diamond scenarios, every step recorded, with A4 and with A3 (which does not
+# repel the moving sphere at all, docs/model.md).
 foreach(_scenario diamond diamond_crossing)
   foreach(_alg A3 A4)
     iapf_cli_test(cli.metrics.${_scenario}_${_alg} run $<TARGET_FILE:iapf_sim>
