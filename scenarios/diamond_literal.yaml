@@ -1,6 +1,8 @@
-# The diamond scenario (scenarios/diamond.yaml) with the model read literally: every "deviation"
-# of diamond.yaml set back to the paper's text. Kept to show what the literal reading does (see
-# docs/model.md): the UAVs orbit their targets at speed and never come to rest.
+# The diamond scenario (scenarios/diamond.yaml) with the model read literally: every key marked
+# "deviation" in diamond.yaml (docs/model.md deviations 4, 5, 8, 9 and 10) set back to the paper's
+# text, and no acceleration limit. Kept to show what the literal reading does (see docs/model.md
+# and docs/reproduction.md): the UAVs never come to rest, and the run is chaotic (collisions in
+# most perturbed runs at dt <= 0.025 s).
 #
 # §5.1 of the paper: four UAVs in a diamond fly from Table 2's start points to its targets past
 # 2 cylinders, 2 hemispheres, 4 static spheres and 1 moving sphere (Table 1).
@@ -44,6 +46,10 @@ controller:
     length_unit: 1.0          # m: literal
   velocity_damping: 0.0       # Eq. 27 as printed
   unlinked: {weight: 0.0, distance: 10.0}   # Eq. 21-22 as printed: a_ij = 0 pairs do not interact
+  # No acceleration limit, as the paper (Eq. 27 has none): the library's default 1e6 m/s^2 is its
+  # finite stand-in. Kept unbounded on purpose: this file is the printed text, and a realistic
+  # 2 g (scenarios/diamond.yaml) would be one more deviation from it (docs/model.md, deviation 3).
+  max_acceleration: 1.0e6     # m/s^2
 
 uavs:                         # Table 2 and Eq. 43 (d_uij = 40 m)
   - position: [20.0, 480.0, 129.6]
