@@ -224,10 +224,12 @@ def main():
             c.check(shift > MIN_MOVING_SHIFT,
                     f"the moving obstacle moved {shift:.1f} px > {MIN_MOVING_SHIFT}")
 
-    # The glue read the URL: the frame nearest 60 s is shown (frames ~0.83 s apart here).
+    # The glue read the URL: the frame nearest 60 s is shown. The recorded times are 0.5 s apart
+    # and decimated to 100 frames, so adjacent frames are 0.5 or 1.0 s apart (the diamond's run
+    # length decides which): the nearest frame is at most 0.5 s away.
     proc = run_browser(browser, ["--dump-dom"], "file://" + os.path.abspath(html) + "#t=60")
     m = re.search(r'data-replay-time="([0-9.eE+-]+)"', proc.stdout)
-    c.check(m is not None and abs(float(m.group(1)) - 60.0) < 0.5,
+    c.check(m is not None and abs(float(m.group(1)) - 60.0) <= 0.5 + 1e-9,
             f"#t=60 shows the frame at {m.group(1) if m else None} s")
 
     # The same checks reject pages that do not show the replay.
