@@ -438,7 +438,9 @@ TEST_CASE("contacts between samples: the same with the broadphase, any thread co
   Simulator<double> reference(sc, {1, false});
   Simulator<double> culled(sc, {1, true});
   Simulator<double> threaded(sc, {3, true});
-  // The independent count: every UAV's segment against every obstacle and every other UAV's.
+  // The independent count: every UAV's segment against every obstacle and every other UAV's
+  // (the kernel's own cull at 1 m, looser than any the simulator applies: a contact needs the
+  // boxes to overlap).
   std::size_t obstacle_contacts = 0, uav_contacts = 0;
   std::vector<AgentState<double>> before = reference.states();
   for (int k = 0; k < 60; ++k) {
@@ -449,9 +451,8 @@ TEST_CASE("contacts between samples: the same with the broadphase, any thread co
     const double t0 = k * sc.dt, t1 = (k + 1) * sc.dt;
     for (std::size_t i = 0; i < after.size(); ++i) {
       for (const ObstacleTrack<double>& o : sc.obstacles) {
-        const auto a = swept_clearance(o, t0, t1, before[i].position, after[i].position,
-                                       std::numeric_limits<double>::infinity());
-        if (a->distance <= 0 && a->start > 0 && a->end > 0) ++obstacle_contacts;
+        const auto a = swept_clearance(o, t0, t1, before[i].position, after[i].position, 1.0);
+        if (a && a->distance <= 0 && a->start > 0 && a->end > 0) ++obstacle_contacts;
       }
       for (std::size_t j = i + 1; j < after.size(); ++j) {
         const Approach<double> a =
