@@ -148,6 +148,19 @@ struct DocumentStarts : YAML::EventHandler {
   void OnMapEnd() override {}
 };
 
+/// The documents' starts (at most 3: enough to tell "more than one") and the non-core tags of
+/// `text`. Not YAML::LoadAll: yaml-cpp 0.7 loops forever (allocating) on some malformed input,
+/// e.g. a line starting with ',' at the top level, returning the same empty document again and
+/// again without consuming anything. Throws YAML::Exception on a syntax error.
+DocumentStarts scan_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  for (int i = 0; i < 3 && parser.HandleNextDocument(starts); ++i) {
+  }
+  return starts;
+}
+
 const char* const kCoreTags = "a scenario uses YAML's core schema: no tag, or !!str, !!int, "
                               "!!float, !!bool, !!null, !!seq, !!map";
 
@@ -203,14 +216,7 @@ bool YamlReader::load(YAML::Node& root) {
   content.clear();
   content.shrink_to_fit();
   try {
-    // Not YAML::LoadAll: yaml-cpp 0.7 loops forever (allocating) on some malformed input,
-    // e.g. a line starting with ',' at the top level, returning the same empty document again
-    // and again without consuming anything. Count the documents with a cap instead.
-    std::istringstream scan_in(text.str());
-    YAML::Parser parser(scan_in);
-    DocumentStarts starts;
-    for (int i = 0; i < 3 && parser.HandleNextDocument(starts); ++i) {
-    }
+    const DocumentStarts starts = scan_documents(text.str());  // one document, core tags
     if (starts.marks.size() > 1) {
       const YAML::Mark& a = starts.marks[0];
       const YAML::Mark& b = starts.marks[1];
@@ -258,11 +264,7 @@ void YamlReader::apply_overrides(YAML::Node& root) {
       try {
         // One document, core-schema tags only, as in a file: YAML::Load() kept the first of
         // "1\n---\n2" and dropped the rest silently (issue 13, item 10).
-        std::istringstream scan_in(o.value);
-        YAML::Parser parser(scan_in);
-        DocumentStarts starts;
-        for (int i = 0; i < 3 && parser.HandleNextDocument(starts); ++i) {
-        }
+        const DocumentStarts starts = scan_documents(o.value);
         if (starts.marks.size() > 1) {
           add({at, o.path, "the value '" + shorten(o.value) +
                                "' holds more than one YAML document (a '---' or '...' in it)"});
