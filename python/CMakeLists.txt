@@ -19,7 +19,7 @@ find_package(nanobind CONFIG REQUIRED)
 
 set(_iapf_py_pkg "${PROJECT_BINARY_DIR}/python/iapf")
 nanobind_add_module(_core NB_STATIC src/bindings.cpp)
-target_link_libraries(_core PRIVATE iapf_cli_io)
+target_link_libraries(_core PRIVATE iapf_cli_io yaml-cpp)
 iapf_configure_own_target(_core)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_iapf_py_pkg}")
 

@@ -61,7 +61,8 @@ libs=(-lfcl -lccd -loctomap -loctomath -lm)
 loader_sources=()
 for f in "$root"/src/cli/*.cpp; do
   case "$(basename "$f")" in
-    main.cpp | csv_writer.cpp | progress.cpp | recorder.cpp | rows.cpp | summary.cpp | summary_json.cpp) ;;
+    main.cpp | csv_writer.cpp | fcl_backend.cpp | progress.cpp | recorder.cpp | rows.cpp | summary.cpp | \
+      summary_json.cpp) ;;
     *) loader_sources+=("$f") ;;
   esac
 done

@@ -14,6 +14,9 @@
 #                                                the CSV files and compares them with summary.json
 #   cli.check_fails                              --check exits 3 when a UAV does not arrive
 #   cli.diamond_check                            scenarios/diamond.yaml passes --check
+#   cli.fcl_backend, cli.startup_libraries       the FCL backend module: same flight, clear error
+#                                                when missing; iapf_sim starts without FCL
+#   cli.durable                                  --durable writes the same bytes
 #   cli.invalid.<fixture>                        tests/cli/invalid/*.yaml: exit 2, the expected
 #                                                FILE:LINE: message, no output written
 #   cli.unwritable_out, cli.sigint               failures and signals (all but SIGKILL) leave no
@@ -200,6 +203,16 @@ iapf_cli_test(cli.robust.pocket_stateless run $<TARGET_FILE:iapf_sim> "${_cli_po
 iapf_cli_test(cli.diamond_check run $<TARGET_FILE:iapf_sim>
               "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/diamond"
               --uavs 4 --interval 0.5 --static 8 --moving 1 -- --check)
+
+# The FCL backend is a module opened at run time (src/cli/fcl_backend.hpp): it flies what the
+# closed form flies, and a missing module is a clear error; start-up loads no FCL at all.
+iapf_cli_test(cli.fcl_backend fcl_backend $<TARGET_FILE:iapf_sim>
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" "${_cli_out}/fcl_backend")
+iapf_cli_test(cli.startup_libraries libraries $<TARGET_FILE:iapf_sim>)
+# --durable (fsync before the renames) changes no byte of the output.
+iapf_cli_test(cli.durable same $<TARGET_FILE:iapf_sim> "${_cli_out}/durable"
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml"
+              "${PROJECT_SOURCE_DIR}/scenarios/diamond.yaml" -- --quiet --b --durable)
 
 file(GLOB _cli_invalid CONFIGURE_DEPENDS "${_cli_dir}/invalid/*.yaml")
 list(SORT _cli_invalid)

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "diagnostic.hpp"
+#include "fcl_backend.hpp"
 #include "rows.hpp"
 #include "scenario_yaml.hpp"
 #include "summary.hpp"
@@ -184,10 +185,10 @@ nb::dict run(const PyScenario& s, unsigned threads, const std::string& pairs,
   }
   iapf::SimulatorOptions options;
   options.threads = threads;
-  std::unique_ptr<iapf::Simulator<double>> sim;
+  std::unique_ptr<iapf::cli::Sim> sim;
   {
     nb::gil_scoped_release unlocked;
-    sim = std::make_unique<iapf::Simulator<double>>(s.sc, options);  // valid: load() checked it
+    sim = std::make_unique<iapf::cli::Sim>(s.sc, options);  // valid: load() checked it
   }
   ColumnTable traj(columns::trajectories), obst(columns::obstacles), metr(columns::metrics),
       pair(columns::pairs);
@@ -660,6 +661,12 @@ void bind_controller(nb::module_& m, const char* name, const char* dtype) {
 }  // namespace
 
 NB_MODULE(_core, m) {
+  // The module links FCL (its Controller uses SelectableDistance): the simulator's fcl backend
+  // calls it directly, without iapf_sim's dlopen'ed module (src/cli/fcl_backend.hpp).
+  iapf::cli::set_fcl_query([](const iapf::Obstacle<double>* o, const iapf::Vec3<double>* p,
+                              iapf::SurfacePoint<double>* out) noexcept {
+    *out = iapf::closest_surface_point_fcl(*o, *p);
+  });
   m.doc() = "iapf's C++ core: scenario loading (the CLI's loader), simulation, controllers.";
   m.attr("__version__") = IAPF_VERSION_STRING;
   m.attr("MESSAGE_COLUMNS") = kMessageColumns;

@@ -25,6 +25,7 @@
 #include <system_error>
 #include <vector>
 
+#include "fcl_backend.hpp"
 #include "output_dir.hpp"
 #include "progress.hpp"
 #include "recorder.hpp"
@@ -77,6 +78,9 @@ Options:
                          or between two: each step's swept segment is checked), no UAV was
                          trapped (metrics.trapped_window) or frozen, and every value stayed
                          finite
+  --durable              fsync the five files before they replace an earlier run's, and the
+                         folder after (safe against power loss; costs ~10-30 ms of waiting
+                         per run on a virtual disk; default: safe against the run's own end)
   --quiet                no progress line
   --progress             show the progress line even when stderr is not a terminal
   -h, --help             show this help and exit
@@ -94,8 +98,8 @@ Exit status:
        141: SIGPIPE); a second signal ends the run at once
 
 Output safety: the five files replace an earlier run's only when all five are written out
-and on disk, so a failed or interrupted run (any signal but SIGKILL, a full disk, ulimit -f)
-leaves the earlier results as they were and no temporary file. One run at a time writes into
+(with --durable: and on disk), so a failed or interrupted run (any signal but SIGKILL, a
+full disk, ulimit -f) leaves the earlier results as they were and no temporary file. One run at a time writes into
 DIR: a second fails at once (the lock DIR/.iapf_sim.lock, released when the run ends, even by
 SIGKILL). Temporaries are created exclusively, never through a symbolic link; one left by a
 killed run is removed.
@@ -172,6 +176,7 @@ struct Options {
   bool quiet = false;
   bool progress = false;
   bool check = false;
+  bool durable = false;  ///< --durable: fsync the outputs before replacing earlier ones
   unsigned threads = 0;  ///< --threads: SimulatorOptions::threads (0: all hardware threads)
   PairsMode pairs = PairsMode::automatic;
   double max_output_bytes = 10.0 * (1ull << 30);  ///< --max-output-size; 0: no limit
@@ -252,7 +257,7 @@ struct OutputEstimate {
   double total() const { return trajectories + obstacles + metrics + pairs; }
 };
 
-OutputEstimate estimate_output(const Simulator<double>& sim, std::size_t every, PairsMode mode) {
+OutputEstimate estimate_output(const Sim& sim, std::size_t every, PairsMode mode) {
   const Scenario<double>& sc = sim.scenario();
   const double n = static_cast<double>(sc.size());
   const double steps = std::ceil(sc.duration / sc.dt);
@@ -279,8 +284,8 @@ int parse_args(int argc, char** argv, Options& opt) {
   const std::vector<std::string> value_flags = {
       "--out", "--algorithm", "--duration", "--dt", "--record-interval",
       "--set", "--threads",   "--pairs", "--max-output-size"};
-  const std::vector<std::string> bool_flags = {"--quiet", "--progress", "--check", "--help",
-                                               "--version"};
+  const std::vector<std::string> bool_flags = {"--quiet", "--progress", "--check",
+                                               "--durable", "--help", "--version"};
   std::vector<std::string> args(argv + 1, argv + argc);
   for (const std::string& a : args) {  // --help and --version win over everything else
     if (a == "--") break;
@@ -328,6 +333,7 @@ int parse_args(int argc, char** argv, Options& opt) {
       if (name == "--quiet") opt.quiet = true;
       if (name == "--progress") opt.progress = true;
       if (name == "--check") opt.check = true;
+      if (name == "--durable") opt.durable = true;
       continue;
     }
     if (!value) {
@@ -440,8 +446,21 @@ int run(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  // The FCL backend is a module of its own, opened only when asked for (fcl_backend.hpp).
+  if (loaded.scenario.distance_backend == DistanceBackend::fcl) {
+    if (const std::string why = load_fcl_backend(); !why.empty()) {
+      std::fprintf(stderr,
+                   "iapf_sim: error: %s sets controller.distance_backend: fcl, but the FCL "
+                   "backend module cannot be loaded (%s); build or install the target "
+                   "iapf_fcl_backend, set IAPF_FCL_BACKEND to its path, or use "
+                   "distance_backend: closed_form (the same surface points to rounding)\n",
+                   terminal_text(opt.scenario).c_str(), terminal_text(why).c_str());
+      return kExitRuntime;
+    }
+  }
+
   // 2. Scenario -> Simulator (validates again; cannot fail after load_scenario, but say so).
-  std::optional<Simulator<double>> sim;
+  std::optional<Sim> sim;
   const std::size_t uav_count = loaded.scenario.uavs.size();
   try {
     SimulatorOptions options;
@@ -544,7 +563,7 @@ int run(int argc, char** argv) {
   if (!g_signal) recorder.write_summary(summary_json(*sim, opt.scenario));
   // A signal that arrives from here on is noted and acted on after commit(): the commit, once
   // begun, completes (a second signal still ends the process at once, leaving no temporary).
-  if (g_signal || !recorder.commit()) {
+  if (g_signal || !recorder.commit(opt.durable)) {
     const int sig = g_signal;
     if (sig)
       std::fprintf(stderr,

@@ -1,5 +1,6 @@
 #include "recorder.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@ namespace iapf::cli {
 
 bool Recorder::open(const std::string& dir, PairsMode pairs) {
   pairs_mode_ = pairs;
+  dir_ = dir;
   const std::filesystem::path d(dir);
   const std::string traj = (d / "trajectories.csv").string();
   const std::string obst = (d / "obstacles.csv").string();
@@ -47,7 +49,7 @@ bool Recorder::open(const std::string& dir, PairsMode pairs) {
   return true;
 }
 
-void Recorder::record(const Simulator<double>& sim) {
+void Recorder::record(const Sim& sim) {
   trajectory_rows(sim, trajectories_);
   obstacle_rows(sim, records_ == 0, obstacles_);  // static obstacles on the first call only
   metrics_row(sim, metrics_);  // computed by the library (FormationMetrics), written here
@@ -70,7 +72,7 @@ std::string Recorder::error() const {
   return "";
 }
 
-bool Recorder::commit() {
+bool Recorder::commit(bool durable) {
   if (failed()) {
     discard();
     return false;
@@ -80,7 +82,7 @@ bool Recorder::commit() {
   // others. trajectories.csv is renamed last: its presence means the run's output is complete.
   const std::vector<CsvFile*> order = {&summary_, &pairs_, &metrics_, &obstacles_, &trajectories_};
   for (CsvFile* f : order)
-    if (!f->finish()) {
+    if (!f->finish(durable)) {
       discard();  // the earlier results are untouched
       return false;
     }
@@ -98,6 +100,16 @@ bool Recorder::commit() {
     for (std::size_t k = 0; k < i; ++k) std::remove(order[k]->final_path().c_str());  // all or none
     discard();
     return false;
+  }
+  if (durable) {  // the renames themselves: the folder's entries
+    const std::string dir = dir_.empty() ? std::string(".") : dir_;
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0 || (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS)) {
+      error_ = "cannot sync the output directory " + dir + ": " + std::strerror(errno);
+      if (fd >= 0) ::close(fd);
+      return false;  // the files are in place, complete; only their durability is unproven
+    }
+    ::close(fd);
   }
   return true;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "csv_writer.hpp"
+#include "fcl_backend.hpp"
 #include "rows.hpp"  // PairsMode, the columns and rows of every table
 
 namespace iapf::cli {
@@ -27,13 +28,14 @@ class Recorder {
   /// obstacles only on the first call); one metrics row; one row per UAV pair of the PairsMode.
   /// Costs O(n + moving obstacles + edges + pair rows), with the simulator's proximity and
   /// broadphase Lyapunov evaluation: no all-pairs work.
-  void record(const Simulator<double>& sim);
+  void record(const Sim& sim);
   /// Writes the whole of summary.json (to its temporary, renamed by commit()).
   void write_summary(std::string_view json);
   bool failed() const noexcept;
   std::string error() const;
-  /// Renames every temporary, or none. false: error(); nothing is left behind.
-  bool commit();
+  /// Renames every temporary, or none. false: error(); nothing is left behind. `durable`
+  /// (--durable): each file is fsync()ed before the renames and the folder after them.
+  bool commit(bool durable = false);
   /// Removes the temporaries; returns the paths removed.
   std::vector<std::string> discard();
 
@@ -55,6 +57,7 @@ class Recorder {
 
   CsvFile trajectories_, obstacles_, metrics_, pairs_, summary_;
   std::string error_;
+  std::string dir_;  ///< the folder of open()
   std::vector<std::string> stale_;
   PairsMode pairs_mode_ = PairsMode::all;
   std::size_t records_ = 0;

@@ -13,6 +13,8 @@
 #include <string>
 #include <string_view>
 
+#include "fcl_backend.hpp"
+
 namespace iapf::cli {
 
 enum class ColumnKind { real, integer, text };
@@ -69,7 +71,7 @@ std::string header(const std::array<Column, N>& cols) {
 
 /// One row per UAV: its state, control input and distance to the target now.
 template <class Sink>
-void trajectory_rows(const Simulator<double>& sim, Sink& f) {
+void trajectory_rows(const Sim& sim, Sink& f) {
   const double t = sim.time();
   const auto& states = sim.states();
   const auto& outputs = sim.outputs();
@@ -91,7 +93,7 @@ void trajectory_rows(const Simulator<double>& sim, Sink& f) {
 
 /// One row per obstacle: every obstacle when `first` (t = 0), else the moving ones only.
 template <class Sink>
-void obstacle_rows(const Simulator<double>& sim, bool first, Sink& f) {
+void obstacle_rows(const Sim& sim, bool first, Sink& f) {
   const double t = sim.time();
   const auto& tracks = sim.scenario().obstacles;
   const auto& now = sim.obstacles();
@@ -116,7 +118,7 @@ void obstacle_rows(const Simulator<double>& sim, bool first, Sink& f) {
 /// proximity and broadphase; equal, bit for bit, to fm.instant(st, obstacles) and
 /// fm.lyapunov(st, obstacles): tests/sim/test_simulator.cpp).
 template <class Sink>
-void metrics_row(const Simulator<double>& sim, Sink& f) {
+void metrics_row(const Sim& sim, Sink& f) {
   const FormationMetrics<double>& fm = sim.metrics();
   const auto& states = sim.states();
   const Span<const AgentState<double>> st(states.data(), states.size());
@@ -137,7 +139,7 @@ void metrics_row(const Simulator<double>& sim, Sink& f) {
 
 /// One row per UAV pair of the mode (resolved against the run's UAV count).
 template <class Sink>
-void pair_rows(const Simulator<double>& sim, PairsMode mode, Sink& f) {
+void pair_rows(const Sim& sim, PairsMode mode, Sink& f) {
   const double t = sim.time();
   const FormationMetrics<double>& fm = sim.metrics();
   const auto& states = sim.states();
@@ -179,7 +181,7 @@ std::size_t record_every(const Scenario<double>& sc, bool* exact = nullptr) noex
 /// at the final step; stops early when `keep_going()` turns false (a signal, a write failure).
 /// `after_step()` runs after every step (progress). Returns false when stopped early.
 template <class Record, class KeepGoing, class AfterStep>
-bool run_recorded(Simulator<double>& sim, std::size_t every, Record&& record,
+bool run_recorded(Sim& sim, std::size_t every, Record&& record,
                   KeepGoing&& keep_going, AfterStep&& after_step) {
   if (!keep_going()) return false;
   record();

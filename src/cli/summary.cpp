@@ -16,7 +16,7 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
-std::string stop_reason(const Simulator<double>& sim) {
+std::string stop_reason(const Sim& sim) {
   const Scenario<double>& sc = sim.scenario();
   if (stopped_by_duration(sim)) return "time.duration reached";
   if (sc.stop.hold_time > 0)
@@ -34,7 +34,7 @@ std::string episodes(const EpisodeCount<double>& e) {
          at_time(e.first_time);
 }
 
-void print_metrics(std::FILE* out, const Simulator<double>& sim) {
+void print_metrics(std::FILE* out, const Sim& sim) {
   const Scenario<double>& sc = sim.scenario();
   const FormationMetrics<double>& fm = sim.metrics();
   const MetricParams<double>& p = sc.metrics;
@@ -88,12 +88,12 @@ void print_metrics(std::FILE* out, const Simulator<double>& sim) {
 
 }  // namespace
 
-bool stopped_by_duration(const Simulator<double>& sim) {
+bool stopped_by_duration(const Sim& sim) {
   const Scenario<double>& sc = sim.scenario();
   return sim.time() + 0.5 * sc.dt >= sc.duration;
 }
 
-std::vector<std::string> check_failures(const Simulator<double>& sim) {
+std::vector<std::string> check_failures(const Sim& sim) {
   std::vector<std::string> out;
   const Scenario<double>& sc = sim.scenario();
   const RunStatistics<double>& st = sim.statistics();
@@ -137,7 +137,7 @@ std::vector<std::string> check_failures(const Simulator<double>& sim) {
   return out;
 }
 
-void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport& report,
+void print_summary(std::FILE* out, const Sim& sim, const RunReport& report,
                    bool check_requested) {
   const Scenario<double>& sc = sim.scenario();
   const RunStatistics<double>& st = sim.statistics();

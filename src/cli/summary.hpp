@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "fcl_backend.hpp"
+
 namespace iapf::cli {
 
 struct RunReport {
@@ -17,13 +19,13 @@ struct RunReport {
 };
 
 /// True when the run ended because time.duration was reached (else: every UAV arrived).
-bool stopped_by_duration(const Simulator<double>& sim);
+bool stopped_by_duration(const Sim& sim);
 
 /// What --check requires: every UAV arrived (and is still there), min separation >=
 /// safety.uav_separation, min obstacle clearance > 0, no NaN/Inf. Empty: passed.
-std::vector<std::string> check_failures(const Simulator<double>& sim);
+std::vector<std::string> check_failures(const Sim& sim);
 
-void print_summary(std::FILE* out, const Simulator<double>& sim, const RunReport& report,
+void print_summary(std::FILE* out, const Sim& sim, const RunReport& report,
                    bool check_requested);
 
 }  // namespace iapf::cli

@@ -39,7 +39,7 @@ void between(JsonWriter& j, const char* name, const char* other,
 
 }  // namespace
 
-std::string summary_json(const Simulator<double>& sim, const std::string& scenario_file) {
+std::string summary_json(const Sim& sim, const std::string& scenario_file) {
   const Scenario<double>& sc = sim.scenario();
   const RunStatistics<double>& st = sim.statistics();
   const FormationMetrics<double>& fm = sim.metrics();

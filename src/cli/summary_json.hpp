@@ -5,9 +5,11 @@
 #include <iapf/sim/simulator.hpp>
 #include <string>
 
+#include "fcl_backend.hpp"
+
 namespace iapf::cli {
 
 /// `scenario_file`: the path as given on the command line.
-std::string summary_json(const Simulator<double>& sim, const std::string& scenario_file);
+std::string summary_json(const Sim& sim, const std::string& scenario_file);
 
 }  // namespace iapf::cli

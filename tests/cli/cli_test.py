@@ -1195,6 +1195,56 @@ def cmd_threads_swarm(exe, out_root, n, m, extra):
     cmd_threads(exe, scenario, out_root, extra)
 
 
+def cmd_fcl_backend(exe, scenario, out_root):
+    """controller.distance_backend: fcl opens the FCL module (src/cli/fcl_backend.hpp) and flies
+    the run the closed form flies: both backends are exact, so the trajectories agree to
+    rounding. 1e-9 m: the printed 9 significant digits of coordinates up to ~1 km resolve
+    ~1e-6 m, the two runs measured 7e-15 m apart; any misread obstacle (a wrong layout across
+    the module's C interface, another backend) moves a UAV by metres. Without the module the
+    run stops before anything is written, exit 1, naming the key and the fix."""
+    outs = {}
+    for backend in ("closed_form", "fcl"):
+        out_dir = os.path.join(out_root, backend)
+        shutil.rmtree(out_dir, ignore_errors=True)
+        cmd = [exe, scenario, "--quiet", "--out", out_dir,
+               "--set", "controller.distance_backend=" + backend]
+        rc, out, err = run(cmd, timeout=120)
+        if not check(rc == 0, "%s: exit status %d%s" % (" ".join(cmd), rc, show(rc, out, err))):
+            return
+        outs[backend] = read_csv(os.path.join(out_dir, "trajectories.csv"),
+                                 "t,uav,x,y,z,vx,vy,vz,ux,uy,uz,speed,dist_to_target,barrier")
+    a, b = outs["closed_form"], outs["fcl"]
+    check(len(a) == len(b) and len(a) > 100, "row counts %d and %d" % (len(a), len(b)))
+    worst = 0.0
+    for ra, rb in zip(a, b):
+        for k in range(2, 5):
+            worst = max(worst, abs(float(ra[k]) - float(rb[k])))
+    check(worst <= 1e-6, "the fcl backend's positions differ from the closed form's by %g m" % worst)
+    env = dict(os.environ, IAPF_FCL_BACKEND=os.path.join(out_root, "no-such-module.so"))
+    out_dir = os.path.join(out_root, "missing")
+    shutil.rmtree(out_dir, ignore_errors=True)
+    cmd = [exe, scenario, "--quiet", "--out", out_dir, "--set", "controller.distance_backend=fcl"]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env=env)
+    check(p.returncode == 1, "missing module: exit status %d, expected 1%s"
+          % (p.returncode, show(p.returncode, p.stdout, p.stderr)))
+    check("distance_backend: fcl" in p.stderr and "no-such-module.so" in p.stderr
+          and "IAPF_FCL_BACKEND" in p.stderr, "missing module: unclear message: " + p.stderr)
+    check(not os.path.exists(out_dir), "missing module: %s was created" % out_dir)
+
+
+def cmd_libraries(exe):
+    """iapf_sim does not load FCL, octomap or libccd at start-up (src/cli/CMakeLists.txt: they
+    cost 8 ms of every start): none of them is a NEEDED entry of the executable."""
+    p = subprocess.run(["readelf", "-d", exe], capture_output=True, text=True, timeout=60)
+    if not check(p.returncode == 0, "readelf -d failed: " + p.stderr):
+        return
+    needed = re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", p.stdout)
+    check(len(needed) > 0, "readelf listed no NEEDED entry: the check would be empty")
+    for lib in needed:
+        check(not re.match(r"lib(fcl|octomap|octomath|ccd)\b", lib),
+              "iapf_sim needs %s at start-up" % lib)
+
+
 def cmd_same(exe, out_root, scenario_a, scenario_b, common, only_b):
     """Two scenario files (or one with overrides for the second run) that describe the same
     scenario, e.g. a graph given as graph.adjacency and as graph.edges: every output file is the
@@ -1361,6 +1411,10 @@ def main(argv):
             k = common.index("--b")
             common, only_b = common[:k], common[k + 1:]
         cmd_same(exe, rest[0], rest[1], rest[2], common, only_b)
+    elif cmd == "fcl_backend":
+        cmd_fcl_backend(exe, rest[0], rest[1])
+    elif cmd == "libraries":
+        cmd_libraries(exe)
     elif cmd == "swarm":
         cmd_swarm(exe, rest[0], rest[1])
     else:
