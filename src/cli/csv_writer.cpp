@@ -57,7 +57,8 @@ bool CsvFile::open(const std::string& final_path) {
     ::close(fd);
     return false;
   }
-  buffer_.resize(kBufferSize);
+  buffer_.reset(new char[kBufferSize]);  // uninitialised: see the member's comment
+  capacity_ = kBufferSize;
   return true;
 }
 
@@ -71,7 +72,7 @@ void CsvFile::flush() {
   if (used_ == 0) return;
   if (file_ && !failed_) {
     errno = 0;
-    if (std::fwrite(buffer_.data(), 1, used_, file_) != used_) fail("cannot write " + temp_path_);
+    if (std::fwrite(buffer_.get(), 1, used_, file_) != used_) fail("cannot write " + temp_path_);
   }
   used_ = 0;
 }
@@ -79,40 +80,40 @@ void CsvFile::flush() {
 void CsvFile::field(double v) {
   reserve(kMaxNumber);
   separator();
-  const auto r = std::to_chars(buffer_.data() + used_, buffer_.data() + used_ + kMaxNumber - 1, v,
+  const auto r = std::to_chars(buffer_.get() + used_, buffer_.get() + used_ + kMaxNumber - 1, v,
                                std::chars_format::general, 9);
-  used_ = static_cast<std::size_t>(r.ptr - buffer_.data());
+  used_ = static_cast<std::size_t>(r.ptr - buffer_.get());
 }
 
 void CsvFile::field(long long v) {
   reserve(kMaxNumber);
   separator();
-  const auto r = std::to_chars(buffer_.data() + used_, buffer_.data() + used_ + kMaxNumber - 1, v);
-  used_ = static_cast<std::size_t>(r.ptr - buffer_.data());
+  const auto r = std::to_chars(buffer_.get() + used_, buffer_.get() + used_ + kMaxNumber - 1, v);
+  used_ = static_cast<std::size_t>(r.ptr - buffer_.get());
 }
 
 void CsvFile::field(std::string_view text) {
   reserve(text.size() + 1);
   separator();
-  if (text.size() >= buffer_.size()) {  // longer than the buffer: straight through
+  if (text.size() >= capacity_) {  // longer than the buffer: straight through
     flush();
     if (file_ && !failed_ && std::fwrite(text.data(), 1, text.size(), file_) != text.size())
       fail("cannot write " + temp_path_);
     return;
   }
-  std::memcpy(buffer_.data() + used_, text.data(), text.size());
+  std::memcpy(buffer_.get() + used_, text.data(), text.size());
   used_ += text.size();
 }
 
 void CsvFile::text(std::string_view text) {
-  if (text.size() >= buffer_.size()) {
+  if (text.size() >= capacity_) {
     flush();
     if (file_ && !failed_ && std::fwrite(text.data(), 1, text.size(), file_) != text.size())
       fail("cannot write " + temp_path_);
     return;
   }
   reserve(text.size());
-  std::memcpy(buffer_.data() + used_, text.data(), text.size());
+  std::memcpy(buffer_.get() + used_, text.data(), text.size());
   used_ += text.size();
 }
 
@@ -134,7 +135,7 @@ void CsvFile::header(std::string_view names) {
   --rows_;  // rows() counts data rows
 }
 
-bool CsvFile::finish() {
+bool CsvFile::finish(bool durable) {
   if (!file_) {
     if (!failed_) fail("not open: " + temp_path_);
     return false;
@@ -142,10 +143,11 @@ bool CsvFile::finish() {
   flush();
   errno = 0;
   if (std::fflush(file_) != 0) fail("cannot write " + temp_path_);
-  // On disk before it replaces an earlier result: a crash after the rename must not leave a
-  // complete-looking name on empty or missing blocks.
+  // --durable: on disk before it replaces an earlier result, so that a power loss after the
+  // rename cannot leave a complete-looking name on empty or missing blocks. Not by default: the
+  // five fsync()s cost the diamond's run 10-30 ms of waiting here, three times its computing.
   errno = 0;
-  if (!failed_ && ::fsync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS)
+  if (durable && !failed_ && ::fsync(::fileno(file_)) != 0 && errno != EINVAL && errno != EROFS)
     fail("cannot write " + temp_path_);
   errno = 0;
   if (std::fclose(file_) != 0) fail("cannot close " + temp_path_);

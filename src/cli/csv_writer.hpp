@@ -54,6 +54,7 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -89,8 +90,10 @@ class CsvFile {
 
   /// Flushes, closes and renames. false: see error(); the temporary is then removed.
   bool commit();  ///< finish() then publish(); discards the temporary on failure
-  /// Writes out the buffer and closes the temporary file (nothing is renamed yet).
-  bool finish();
+  /// Writes out the buffer and closes the temporary file (nothing is renamed yet). `durable`:
+  /// fsync() it first, so that it is on disk before it replaces an earlier result (power loss);
+  /// without, it is safe against the process's own end (a signal, a crash, a full disk) only.
+  bool finish(bool durable = false);
   /// Renames the finished temporary file to its final name.
   bool publish();
   /// Closes and removes the temporary (idempotent). Returns the path removed, or "" if none.
@@ -104,7 +107,7 @@ class CsvFile {
 
  private:
   void reserve(std::size_t n) {
-    if (used_ + n > buffer_.size()) flush();
+    if (used_ + n > capacity_) flush();
   }
   void separator() {
     if (!row_start_) buffer_[used_++] = ',';
@@ -114,7 +117,11 @@ class CsvFile {
   void fail(const std::string& what);
 
   std::FILE* file_ = nullptr;
-  std::vector<char> buffer_;
+  // Not a std::vector: resize() would zero the whole buffer, 1 MiB per file, which cost the
+  // diamond's run ~4 ms of page faults for ~100 KB of output. new char[] leaves the pages
+  // untouched until written.
+  std::unique_ptr<char[]> buffer_;
+  std::size_t capacity_ = 0;
   std::size_t used_ = 0;
   bool row_start_ = true;
   bool failed_ = false;
