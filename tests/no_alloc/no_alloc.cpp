@@ -122,10 +122,18 @@ iapf::Scenario<S> lossy(iapf::Scenario<S> sc) {
   return sc;
 }
 
+/// The broadphase grids even for the 12 bodies of the diamond (which alone would be scanned in
+/// full, SimulatorOptions::broadphase_min_bodies): both paths must be proven.
+iapf::SimulatorOptions grids() {
+  iapf::SimulatorOptions o;
+  o.broadphase_min_bodies = 0;
+  return o;
+}
+
 template <class S>
 bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend,
            iapf::SurfacePointRule rule, iapf::Algorithm algorithm,
-           iapf::SimulatorOptions options = {}, int steps = 2000) {
+           iapf::SimulatorOptions options = grids(), int steps = 2000) {
   sc.distance_backend = backend;
   sc.controller.surface_point = rule;
   sc.controller.algorithm = algorithm;
@@ -157,7 +165,7 @@ bool check(const char* name, iapf::Scenario<S> sc, iapf::DistanceBackend backend
   const long allocations = g_news.load() - before;
   std::printf("%-52s %s, %u thread(s), %s: %ld allocations in %d simulator steps\n", name,
               iapf::to_string(algorithm), sim.threads(),
-              options.broadphase ? "broadphase" : "all pairs", allocations, steps);
+              sim.uses_broadphase() ? "broadphase" : "all pairs", allocations, steps);
   return allocations == 0 && sim.step_count() == static_cast<std::size_t>(steps);
 }
 
@@ -186,6 +194,10 @@ int main() {
   ok &= check<double>("diamond, all pairs", diamond<double>(),
                       iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
                       iapf::Algorithm::iapf_consensus, {1, false});
+  // The default options: the diamond is small enough to be scanned in full.
+  ok &= check<double>("diamond, default options", diamond<double>(),
+                      iapf::DistanceBackend::closed_form, iapf::SurfacePointRule::closest_point,
+                      iapf::Algorithm::iapf_consensus, iapf::SimulatorOptions{});
   // 300 UAVs: 5 parallel work items per pass, so the thread pool really dispatches. 400 steps
   // (20 s) take the swarm into the obstacle field and keep the run short under ASan.
   constexpr int kSwarmSteps = 400;

@@ -123,7 +123,10 @@ TEST_CASE("V(t) of Eq. 38 equals its hand-worked value term by term, in every en
           "[metrics][lyapunov]") {
   const Scenario<double> sc = hand_worked();
   SECTION("Simulator::lyapunov with the broadphase") {
-    const Simulator<double> sim(sc);
+    SimulatorOptions o;
+    o.broadphase_min_bodies = 0;  // the grids even for this small scene
+    const Simulator<double> sim(sc, o);
+    REQUIRE(sim.uses_broadphase());
     check_terms(sim.lyapunov());
   }
   SECTION("Simulator::lyapunov without the broadphase") {

@@ -81,8 +81,26 @@ TEST_CASE("the broadphase changes no bit of a run: states, controls and metrics 
     const Scenario<double> sc = crowded(90, 60, 260, alg, 11);
     Simulator<double> reference(sc, {1, false});
     Simulator<double> culled(sc, {1, true});
+    REQUIRE(culled.uses_broadphase());
     require_identical_runs(reference, culled, 120);
   }
+}
+
+TEST_CASE("a small scene is scanned in full by default, with the same bits as the grids",
+          "[simulator][broadphase]") {
+  // 20 UAVs and 20 obstacles: below SimulatorOptions::broadphase_min_bodies (64), where the
+  // grids cost more than they save.
+  const Scenario<double> sc = crowded(20, 20, 120, Algorithm::iapf_consensus, 15);
+  Simulator<double> by_default(sc);
+  CHECK_FALSE(by_default.uses_broadphase());
+  SimulatorOptions forced;
+  forced.broadphase_min_bodies = 0;
+  Simulator<double> grids(sc, forced);
+  REQUIRE(grids.uses_broadphase());
+  require_identical_runs(by_default, grids, 150);
+  SimulatorOptions at_threshold;
+  at_threshold.broadphase_min_bodies = 40;  // n + m = 40: the grids again
+  CHECK(Simulator<double>(sc, at_threshold).uses_broadphase());
 }
 
 TEST_CASE("the broadphase stays exact for the paper's centre-line surface point and FCL distances",
@@ -95,6 +113,7 @@ TEST_CASE("the broadphase stays exact for the paper's centre-line surface point 
     sc.distance_backend = backend;
     Simulator<double> reference(sc, {1, false});
     Simulator<double> culled(sc, {1, true});
+    REQUIRE(culled.uses_broadphase());
     require_identical_runs(reference, culled, 60);
   }
 }
@@ -107,6 +126,7 @@ TEST_CASE("trajectories are bit-identical whatever the thread count", "[simulato
     INFO(threads << " threads");
     Simulator<double> many(sc, {threads, true});
     REQUIRE(many.threads() == threads);
+    REQUIRE(many.uses_broadphase());
     Simulator<double> reference(sc, {1, true});
     require_identical_runs(reference, many, 80);
   }

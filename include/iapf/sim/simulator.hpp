@@ -60,19 +60,27 @@ class ScenarioError : public std::invalid_argument {
 struct SimulatorOptions {
   /// Threads stepping the UAVs, the caller's included; 0: std::thread::hardware_concurrency().
   unsigned threads = 1;
-  /// true: grid and bounding-volume-tree culling; false: every UAV checks every UAV and obstacle
-  /// (the O(n^2 + n m) reference the broadphase is tested against).
+  /// true: grid culling, where it pays (see broadphase_min_bodies); false: every UAV checks every
+  /// UAV and obstacle (the O(n^2 + n m) reference the broadphase is tested against).
   bool broadphase = true;
+  /// With fewer bodies than this (UAVs + obstacles), every pair is scanned even when broadphase
+  /// is true: building and querying the grids then costs more than the scan (the diamond, 4 UAVs
+  /// and 8 obstacles: 2.3x; docs/performance.md). 0: the grids whatever the size.
+  std::size_t broadphase_min_bodies = 64;
   /// How the pool's worker threads are started (nullptr: std::thread). Tests inject a failure.
   ThreadStarter start_thread = nullptr;
 };
 
 /// The controller type the simulator runs: the backend of Scenario::distance_backend chosen at
 /// run time (SelectableDistance), so that one type serves every scenario.
-template <class S>
-using SimController = Controller<S, SelectableDistance>;
+template <class S, class Distance = SelectableDistance>
+using SimController = Controller<S, Distance>;
 
-template <class S>
+/// `Distance`: the controllers' distance policy (see ClosedFormDistance, iapf/obstacles.hpp),
+/// built as `Distance{scenario.distance_backend}`. The default, SelectableDistance, calls FCL
+/// for the fcl backend, so a program using it links FCL; iapf_sim passes its own policy, which
+/// loads the FCL backend only when a scenario asks for it (src/cli/fcl_backend.hpp).
+template <class S, class Distance = SelectableDistance>
 class Simulator {
  public:
   /// Validates the scenario (throws ScenarioError listing every problem) and sets up one
@@ -102,12 +110,13 @@ class Simulator {
   Simulator(Scenario<S> scenario, SimulatorOptions options, Validated)
       : sc_(std::move(scenario)), options_(options) {
     const std::size_t n = sc_.size(), m = sc_.obstacles.size();
+    grids_ = options_.broadphase && n + m >= options_.broadphase_min_bodies;
     controllers_.reserve(n);
     std::size_t max_links = 0;
     const SparseGraph<S> links = graph_links(sc_);  // built once: O(n + e) per-UAV link lists
     for (std::size_t k = 0; k < n; ++k) {
       controllers_.emplace_back(sc_.controller, make_setup(sc_, links, k),
-                                SelectableDistance{sc_.distance_backend});
+                                Distance{sc_.distance_backend});
       const std::size_t l = controllers_.back().setup().links.size();
       max_links = l > max_links ? l : max_links;
     }
@@ -180,10 +189,10 @@ class Simulator {
     // How far a body can be at the end of a step from a contact during it (swept_contacts()).
     swept_obstacle_radius_ = S(1.01) * (max_step_ + max_obstacle_step_);
     swept_uav_radius_ = sc_.safety_distance + S(2.02) * max_step_;
-    per_obstacle_ = !options_.broadphase || sc_.metrics.enabled;
+    per_obstacle_ = !grids_ || sc_.metrics.enabled;
     uav_obstacle_nearest_.assign(per_obstacle_ ? 0 : n, Nearest<S>());
     for (std::size_t o = 0; o < m; ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
-    if (options_.broadphase)
+    if (grids_)
       // Obstacle columns twice the control reach: a range query reads 2 x 2 or 3 x 3 columns.
       broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_, S(2) * reach_);
     stats_ = RunStatistics<S>(n, sc_.stop.arrival_tolerance, sc_.stop.arrival_speed,
@@ -223,7 +232,7 @@ class Simulator {
       }
     });
     states_.swap(next_);
-    if (options_.broadphase)
+    if (grids_)
       broadphase_.update_obstacles(Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size()));
     compute_controls();
     observe();
@@ -233,6 +242,9 @@ class Simulator {
   std::size_t step_count() const noexcept { return steps_; }
   const Scenario<S>& scenario() const noexcept { return sc_; }
   const SimulatorOptions& options() const noexcept { return options_; }
+  /// Whether this run uses the broadphase grids (options().broadphase and at least
+  /// options().broadphase_min_bodies bodies) or scans every pair.
+  bool uses_broadphase() const noexcept { return grids_; }
   /// Threads of the pool (options().threads resolved). Steps with little work (one chunk of UAVs
   /// and few obstacles) run on the calling thread alone.
   unsigned threads() const noexcept { return pool_->size(); }
@@ -249,7 +261,7 @@ class Simulator {
   /// close_pairs are kept up to date (obstacle_nearest and inside_pairs feed only the metrics,
   /// and cost O(m) per step).
   const Proximity<S>& proximity() const noexcept { return proximity_; }
-  const SimController<S>& controller(std::size_t k) const noexcept { return controllers_[k]; }
+  const SimController<S, Distance>& controller(std::size_t k) const noexcept { return controllers_[k]; }
   /// The radio's per-link state and counts (empty when scenario().communication is ideal()).
   /// Link e = link_index(i, k) is UAV i's k-th link (0-based i, controller(i).setup().links[k]).
   const LinkModel<S>& links() const noexcept { return radio_; }
@@ -273,7 +285,7 @@ class Simulator {
   LyapunovTerms<S> lyapunov() const noexcept {
     const Span<const AgentState<S>> states(states_.data(), states_.size());
     const Span<const Obstacle<S>> obstacles(obstacles_.data(), obstacles_.size());
-    if (!options_.broadphase) return metrics_.lyapunov(states, obstacles);
+    if (!grids_) return metrics_.lyapunov(states, obstacles);
     const S reach = sc_.controller.repulsive.d_max;  // [m]: A4's d_omax whatever the algorithm
     const auto for_links = [this](std::size_t i, const auto& f) {
       for (const Link<S>& link : controllers_[i].setup().links) {
@@ -335,7 +347,7 @@ class Simulator {
 
   /// The controls of every UAV and, in the same pass, the per-body proximity queries.
   void compute_controls() noexcept {
-    if (options_.broadphase)
+    if (grids_)
       // Columns as wide as the sensing range: a sensing query reads 3 x 3 columns; narrower ones
       // cost more in column overhead than they save in candidates (docs/performance.md).
       broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
@@ -354,12 +366,12 @@ class Simulator {
         // grid columns and obstacles, so memory stays in cache (the random order of UAV ids made
         // obstacle queries cache-miss bound). Each UAV's result is the same in any
         // order; the close-pair lists are sorted after merging.
-        const std::uint32_t* order = options_.broadphase ? broadphase_.uav_order().data() : nullptr;
+        const std::uint32_t* order = grids_ ? broadphase_.uav_order().data() : nullptr;
         for (std::size_t k = c * kUavChunk; k < end; ++k) {
           const std::size_t i = order ? order[k] : k;
           outputs_[i] = control(i, w, c);
         }
-      } else if (options_.broadphase) {
+      } else if (grids_) {
         const std::size_t b = c - uav_chunks_;
         const std::size_t end = chunk_end(b, kObstacleChunk, obstacles_.size());
         inside_chunks_[b].clear();
@@ -379,7 +391,7 @@ class Simulator {
 
   /// UAV i's control input, assembled as on board, and its Controller's step.
   ControlOutput<S> control(std::size_t i, Scratch& w, std::size_t chunk) noexcept {
-    const SimController<S>& ctl = controllers_[i];
+    const SimController<S, Distance>& ctl = controllers_[i];
     const Vec3<S>& xi = states_[i].position;
     w.inbox.clear();
     const std::vector<Link<S>>& links = ctl.setup().links;
@@ -415,7 +427,7 @@ class Simulator {
       if (j != i && (states_[j].position - xi).norm() <= range_) w.sensed.push_back(sensed(j));
     };
     ControlInput<S> in;
-    if (options_.broadphase) {
+    if (grids_) {
       // One grid pass: the sensed set, and this UAV's part of the run metrics' proximity.
       w.ids.clear();
       proximity_.uav_nearest[i] =
@@ -462,7 +474,7 @@ class Simulator {
     // of x_i now.
     const std::uint32_t* ids = nullptr;
     std::size_t count = obstacles_.size();
-    if (options_.broadphase) {
+    if (grids_) {
       if (reach_ < swept_obstacle_radius_) {
         w.swept_ids.clear();
         broadphase_.obstacles_near(p1, swept_obstacle_radius_, w.swept_ids);
@@ -517,7 +529,7 @@ class Simulator {
                                             static_cast<std::uint32_t>(j), a.distance,
                                             t0 + a.fraction * sc_.dt});
     };
-    if (!options_.broadphase) {
+    if (!grids_) {
       for (std::size_t j = i + 1; j < states_.size(); ++j) uav(j);
     } else if (range_ >= swept_uav_radius_) {
       for (const SensedUav<S>& u : w.sensed) uav(static_cast<std::size_t>(u.id - 1));
@@ -540,7 +552,7 @@ class Simulator {
     const Span<const AgentState<S>> states(states_.data(), states_.size());
     const Span<const Vec3<S>> targets(targets_.data(), targets_.size());
     const Span<const Obstacle<S>> obstacles(obstacles_.data(), obstacles_.size());
-    if (options_.broadphase) {  // per-body results from compute_controls(), merged in order
+    if (grids_) {  // per-body results from compute_controls(), merged in order
       proximity_.close_pairs.clear();
       for (const auto& c : close_chunks_)
         proximity_.close_pairs.insert(proximity_.close_pairs.end(), c.begin(), c.end());
@@ -593,7 +605,8 @@ class Simulator {
 
   Scenario<S> sc_;
   SimulatorOptions options_;
-  std::vector<SimController<S>> controllers_;
+  bool grids_ = true;  ///< the broadphase is used: options_.broadphase and enough bodies
+  std::vector<SimController<S, Distance>> controllers_;
   std::vector<AgentState<S>> states_, next_;
   std::vector<EscapeMemory<S>> memory_;  ///< the robust algorithm's, one per UAV
   std::vector<Vec3<S>> targets_, offsets_, expected_velocity_;
