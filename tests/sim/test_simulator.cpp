@@ -76,7 +76,8 @@ void require_identical_runs(Simulator<double>& a, Simulator<double>& b, int step
 TEST_CASE("the broadphase changes no bit of a run: states, controls and metrics equal all-pairs",
           "[simulator][broadphase]") {
   for (Algorithm alg :
-       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus}) {
+       {Algorithm::classic_apf, Algorithm::iapf, Algorithm::ref27, Algorithm::iapf_consensus,
+        Algorithm::robust, Algorithm::ref27_static_repulsion}) {
     INFO("algorithm " << to_string(alg));
     const Scenario<double> sc = crowded(90, 60, 260, alg, 11);
     Simulator<double> reference(sc, {1, false});
@@ -101,6 +102,44 @@ TEST_CASE("a small scene is scanned in full by default, with the same bits as th
   SimulatorOptions at_threshold;
   at_threshold.broadphase_min_bodies = 40;  // n + m = 40: the grids again
   CHECK(Simulator<double>(sc, at_threshold).uses_broadphase());
+}
+
+TEST_CASE("candidate lists with a skin change no bit: built, reused, rebuilt as the swarm moves",
+          "[simulator][broadphase][candidate_lists]") {
+  for (Algorithm alg : {Algorithm::classic_apf, Algorithm::iapf_consensus, Algorithm::robust}) {
+    INFO("algorithm " << to_string(alg));
+    const Scenario<double> sc = crowded(120, 80, 260, alg, 16);
+    SimulatorOptions grids_only;
+    grids_only.candidate_lists = false;
+    Simulator<double> reference(sc, grids_only);
+    Simulator<double> listed(sc);
+    REQUIRE(listed.uses_candidate_lists());
+    REQUIRE_FALSE(reference.uses_candidate_lists());
+    require_identical_runs(reference, listed, 200);
+    // Both paths of the lists ran: reuse (fewer builds than steps) and rebuilds as UAVs (10 m/s,
+    // 0.5 m a step against a 6 m skin) and moving obstacles went their ways.
+    CHECK(listed.candidate_list_builds() >= 3);
+    CHECK(listed.candidate_list_builds() <= 100);
+    CHECK(listed.candidate_list_overflows() == 0);
+  }
+}
+
+TEST_CASE("a candidate list that outgrows its room is served by the grids, with the same bits",
+          "[simulator][broadphase][candidate_lists]") {
+  // Every UAV flies to a target inside a ball of 40 m around the centre: the swarm contracts,
+  // each UAV's list grows past twice its first size, and with no room left the UAV falls back
+  // to the grid queries until the next build.
+  Scenario<double> sc = crowded(150, 0, 260, Algorithm::iapf_consensus, 17);
+  const Vec3<double> centre(130, 130, 130);
+  for (UavSpec<double>& u : sc.uavs) u.target = centre + (u.start.position - centre) * (40.0 / 260);
+  REQUIRE(validate(sc).empty());
+  SimulatorOptions no_room;
+  no_room.candidate_list_room = 0;
+  Simulator<double> listed(sc, no_room);
+  Simulator<double> reference(sc, {1, false});
+  REQUIRE(listed.uses_candidate_lists());
+  require_identical_runs(reference, listed, 400);
+  CHECK(listed.candidate_list_overflows() > 0);
 }
 
 TEST_CASE("the broadphase stays exact for the paper's centre-line surface point and FCL distances",

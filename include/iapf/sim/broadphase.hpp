@@ -111,6 +111,50 @@ class Broadphase {
     return nearest_uav(states, self, safety, close);
   }
 
+  /// sense() over a candidate list instead of the grid (candidate_lists.hpp): `candidates`, in
+  /// increasing order, must hold every UAV within range of `self` (plus the query slack); a
+  /// non-finite candidate is skipped, as the grid never stores one. The same results, bit for
+  /// bit: the same exact tests, and the lists come out sorted.
+  Nearest<S> sense_listed(Span<const AgentState<S>> states, std::size_t self, S range, S safety,
+                          Span<const std::uint32_t> candidates,
+                          std::vector<std::uint32_t>& sensed,
+                          std::vector<IndexPair>& close) const {
+    const Vec3<S>& p = states[self].position;
+    if (!detail::all_finite(p)) return {};
+    const std::size_t first_close = close.size();
+    const bool fused = safety <= range;
+    Nearest<S> best;
+    const S r = range + detail::query_slack(range, p.cwiseAbs().maxCoeff());
+    const S r2 = r * r;
+    for (const std::uint32_t j : candidates) {
+      const Vec3<S>& q = states[j].position;
+      const S d2 = (q - p).squaredNorm();
+      if (!(d2 <= r2) || j == self || !detail::all_finite(q)) continue;
+      const S d = std::sqrt(d2);
+      if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
+      if (d <= range) sensed.push_back(j);
+      if (fused && j > self && d < safety) close.emplace_back(static_cast<std::uint32_t>(self), j);
+    }
+    if (fused && best.index >= 0 && best.distance <= range) return best;
+    close.resize(first_close);
+    return nearest_uav(states, self, safety, close);
+  }
+
+  /// Appends to `out`, in increasing order, every UAV j != self whose position is within
+  /// `radius` (plus the query slack) of UAV self's: a candidate list for sense_listed().
+  void uavs_within(Span<const AgentState<S>> states, std::size_t self, S radius,
+                   std::vector<std::uint32_t>& out) const {
+    const Vec3<S>& p = states[self].position;
+    if (!detail::all_finite(p)) return;
+    const std::size_t first = out.size();
+    const S r = radius + detail::query_slack(radius, p.cwiseAbs().maxCoeff());
+    const S r2 = r * r;
+    grid_.for_each_near(Box3<S>{p, p}, r, [&](std::size_t j, const Vec3<S>& q) {
+      if (j != self && (q - p).squaredNorm() <= r2) out.push_back(static_cast<std::uint32_t>(j));
+    });
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  }
+
   /// The UAV nearest to UAV `self` (distance ||x_self - x_j||, ties to the smaller index) and,
   /// appended to `close` in increasing order, every j > self closer than `safety` to it. Exact:
   /// the search box grows until it holds the best candidate's whole ball.

@@ -30,6 +30,7 @@
 #include "iapf/dynamics.hpp"
 #include "iapf/fcl/distance.hpp"
 #include "iapf/sim/broadphase.hpp"
+#include "iapf/sim/candidate_lists.hpp"
 #include "iapf/sim/communication.hpp"
 #include "iapf/sim/metrics.hpp"
 #include "iapf/sim/proximity.hpp"
@@ -65,8 +66,15 @@ struct SimulatorOptions {
   bool broadphase = true;
   /// With fewer bodies than this (UAVs + obstacles), every pair is scanned even when broadphase
   /// is true: building and querying the grids then costs more than the scan (the diamond, 4 UAVs
-  /// and 8 obstacles: 2.3x; docs/performance.md). 0: the grids whatever the size.
+  /// and 8 obstacles: 3.3 instead of 4.1 us per step; docs/performance.md). 0: the grids
+  /// whatever the size.
   std::size_t broadphase_min_bodies = 64;
+  /// With the broadphase: each UAV keeps its candidate UAVs and obstacles, with a skin, over
+  /// several steps (candidate_lists.hpp), instead of querying the grids at every step.
+  bool candidate_lists = true;
+  /// Entries per work chunk of 64 UAVs the candidate lists may grow by after the first step
+  /// (beyond twice their first size) before a UAV is served by the grids again. Tests set 0.
+  std::size_t candidate_list_room = 2048;
   /// How the pool's worker threads are started (nullptr: std::thread). Tests inject a failure.
   ThreadStarter start_thread = nullptr;
 };
@@ -158,6 +166,7 @@ class Simulator {
       w.near_obstacles.reserve(m);
       w.ids.reserve(n > m ? n : m);
       w.swept_ids.reserve(m);
+      w.candidates.reserve(n > m ? n : m);
     }
     uav_chunks_ = (n + kUavChunk - 1) / kUavChunk;
     obstacle_chunks_ = (m + kObstacleChunk - 1) / kObstacleChunk;
@@ -201,7 +210,27 @@ class Simulator {
     commands_.resize(n);
     acceleration_limit_ = effective_max_acceleration(sc_.controller);
     metrics_ = FormationMetrics<S>(sc_);
-    compute_controls();
+    // Candidate lists: skins of a tenth of the sensing range and a quarter of the obstacle
+    // reach, at least four steps' motion, so that a list serves several steps.
+    lists_ = grids_ && options_.candidate_lists && std::isfinite(range_) &&
+             std::isfinite(reach_) && std::isfinite(max_step_) &&
+             std::isfinite(max_obstacle_step_);
+    if (lists_) {
+      uav_skin_ = std::max(S(0.1) * range_, S(4) * max_step_);
+      obstacle_skin_ = std::max(S(0.25) * reach_, S(4) * (max_step_ + max_obstacle_step_));
+      lists_ = std::isfinite(range_ + uav_skin_) && std::isfinite(reach_ + obstacle_skin_);
+    }
+    if (lists_) {
+      uav_lists_.reset(n, uav_chunks_);
+      obstacle_lists_.reset(n, uav_chunks_);
+      anchor_.assign(n, Vec3<S>::Zero());
+      obstacle_anchor_.assign(moving_ids_.size(), Vec3<S>::Zero());
+    }
+    compute_controls();  // builds the candidate lists, growing them as needed...
+    if (lists_) {        // ...and fixes their capacities: no step allocates
+      uav_lists_.freeze(options_.candidate_list_room);
+      obstacle_lists_.freeze(options_.candidate_list_room);
+    }
     observe();
   }
 
@@ -245,6 +274,15 @@ class Simulator {
   /// Whether this run uses the broadphase grids (options().broadphase and at least
   /// options().broadphase_min_bodies bodies) or scans every pair.
   bool uses_broadphase() const noexcept { return grids_; }
+  /// Whether the candidate lists are in use (SimulatorOptions::candidate_lists and the
+  /// broadphase, with finite ranges and speeds), and how often they were built so far.
+  bool uses_candidate_lists() const noexcept { return lists_; }
+  std::size_t candidate_list_builds() const noexcept { return list_builds_; }
+  /// Candidate lists that outgrew their room (SimulatorOptions::candidate_list_room): those
+  /// UAVs were served by the grid queries until the next build.
+  std::size_t candidate_list_overflows() const noexcept {
+    return uav_lists_.overflows() + obstacle_lists_.overflows();
+  }
   /// Threads of the pool (options().threads resolved). Steps with little work (one chunk of UAVs
   /// and few obstacles) run on the calling thread alone.
   unsigned threads() const noexcept { return pool_->size(); }
@@ -327,6 +365,7 @@ class Simulator {
     std::vector<Obstacle<S>> near_obstacles;
     std::vector<std::uint32_t> ids;
     std::vector<std::uint32_t> swept_ids;  ///< swept_contacts()' own obstacle query
+    std::vector<std::uint32_t> candidates;  ///< a candidate list being built
   };
 
   /// The pool for steps with enough work to share (several UAV chunks, or many obstacles): below
@@ -352,6 +391,7 @@ class Simulator {
       // cost more in column overhead than they save in candidates (docs/performance.md).
       broadphase_.update_uavs(Span<const AgentState<S>>(states_.data(), states_.size()), range_);
     if (!ideal_links_) radio_.begin_step(steps_, time_);  // serial: is this a broadcast step?
+    if (lists_) rebuild_lists_ = list_builds_ == 0 || lists_expired();
     // Per-obstacle nearest UAVs feed the formation metrics (each obstacle's closest approach,
     // collisions); without them the statistics need only the clearance, found per UAV.
     const std::size_t obstacle_chunks = per_obstacle_ ? obstacle_chunks_ : 0;
@@ -362,6 +402,10 @@ class Simulator {
         close_chunks_[c].clear();
         swept_uav_chunks_[c].clear();
         swept_obstacle_chunks_[c].clear();
+        if (rebuild_lists_) {
+          uav_lists_.begin_chunk(c);
+          obstacle_lists_.begin_chunk(c);
+        }
         // With the broadphase, UAVs in the grid's spatial order: neighbouring UAVs read the same
         // grid columns and obstacles, so memory stays in cache (the random order of UAV ids made
         // obstacle queries cache-miss bound). Each UAV's result is the same in any
@@ -369,6 +413,10 @@ class Simulator {
         const std::uint32_t* order = grids_ ? broadphase_.uav_order().data() : nullptr;
         for (std::size_t k = c * kUavChunk; k < end; ++k) {
           const std::size_t i = order ? order[k] : k;
+          // In spatial order each UAV's controller (624 B for double) and its link list are a
+          // cache miss apiece: fetch them a few UAVs ahead.
+          if (order && k + 8 < end) prefetch_controller(order[k + 8]);
+          if (order && k + 4 < end) prefetch_links(order[k + 4]);
           outputs_[i] = control(i, w, c);
         }
       } else if (grids_) {
@@ -387,6 +435,52 @@ class Simulator {
         }
       }
     });
+    if (rebuild_lists_) {  // the lists now hold for the bodies where they are
+      for (std::size_t k = 0; k < moving_ids_.size(); ++k)
+        obstacle_anchor_[k] = obstacles_[moving_ids_[k]].position;
+      ++list_builds_;
+      rebuild_lists_ = false;
+    }
+  }
+
+  /// Whether some body may have moved far enough since the lists were built to make one of
+  /// them miss a body within range: a UAV list holds while two UAVs together moved less than
+  /// the UAV skin (2 max |x_i - anchor_i|), an obstacle list while a UAV and an obstacle did
+  /// (max |x_i - anchor_i| + max |c_o - anchor_o|) less than the obstacle skin. Rounding of the
+  /// distances is covered by the margin (1e-6 of the skin; the query slack holds the rest).
+  bool lists_expired() const noexcept {
+    S uav2 = S(0);
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      const Vec3<S>& x = states_[i].position;
+      if (!detail::all_finite(x)) continue;  // senses nothing, and nobody senses it
+      if (!detail::all_finite(anchor_[i])) return true;  // unlisted at the last build
+      const S d2 = (x - anchor_[i]).squaredNorm();
+      if (d2 > uav2) uav2 = d2;
+    }
+    S obstacle2 = S(0);
+    for (std::size_t k = 0; k < moving_ids_.size(); ++k) {
+      const S d2 = (obstacles_[moving_ids_[k]].position - obstacle_anchor_[k]).squaredNorm();
+      if (!(d2 <= obstacle2)) obstacle2 = d2;  // NaN too: then always expired
+    }
+    const S margin = S(1) - S(1e-6);
+    const S du = std::sqrt(uav2), dobst = std::sqrt(obstacle2);
+    return !(S(2) * du <= margin * uav_skin_) || !(du + dobst <= margin * obstacle_skin_);
+  }
+
+  void prefetch_controller(std::size_t i) const noexcept {
+    const char* p = reinterpret_cast<const char*>(&controllers_[i]);
+    for (std::size_t b = 0; b < sizeof(SimController<S, Distance>); b += 64)
+      __builtin_prefetch(p + b);
+    __builtin_prefetch(&states_[i]);
+  }
+  void prefetch_links(std::size_t i) const noexcept {
+    const auto& links = controllers_[i].setup().links;
+    if (!links.empty()) __builtin_prefetch(links.data());
+    for (const Link<S>& l : links) {
+      const std::size_t j = static_cast<std::size_t>(l.neighbour - 1);
+      __builtin_prefetch(&states_[j]);
+      __builtin_prefetch(&sc_.uavs[j].formation_offset);
+    }
   }
 
   /// UAV i's control input, assembled as on board, and its Controller's step.
@@ -429,13 +523,26 @@ class Simulator {
     ControlInput<S> in;
     if (grids_) {
       // One grid pass: the sensed set, and this UAV's part of the run metrics' proximity.
+      const Span<const AgentState<S>> all(states_.data(), states_.size());
+      if (rebuild_lists_) build_lists(i, w, chunk);
       w.ids.clear();
       proximity_.uav_nearest[i] =
-          broadphase_.sense(Span<const AgentState<S>>(states_.data(), states_.size()), i, range_,
-                            sc_.safety_distance, w.ids, close_chunks_[chunk]);
+          lists_ && uav_lists_.listed(i)
+              ? broadphase_.sense_listed(all, i, range_, sc_.safety_distance, uav_lists_.list(i),
+                                         w.ids, close_chunks_[chunk])
+              : broadphase_.sense(all, i, range_, sc_.safety_distance, w.ids,
+                                  close_chunks_[chunk]);
       for (std::uint32_t j : w.ids) w.sensed.push_back(sensed(j));
       w.ids.clear();
-      broadphase_.obstacles_near(xi, reach_, w.ids);
+      if (lists_ && obstacle_lists_.listed(i)) {
+        // Exactly the grid query's set (its box test on a superset of its candidates): the
+        // robust law's link blocking reads every obstacle it is handed, not only those in range.
+        const S r = reach_ + detail::query_slack(reach_, xi.cwiseAbs().maxCoeff());
+        for (const std::uint32_t o : obstacle_lists_.list(i))
+          if (bounding_box(obstacles_[o]).squared_distance(xi) <= r * r) w.ids.push_back(o);
+      } else {
+        broadphase_.obstacles_near(xi, reach_, w.ids);
+      }
       if (steps_ > 0) swept_contacts(i, w, chunk);  // reads w.ids: before it is reused below
       w.near_obstacles.clear();
       for (std::uint32_t o : w.ids) w.near_obstacles.push_back(obstacles_[o]);
@@ -450,7 +557,14 @@ class Simulator {
       }
     } else {
       for (std::size_t j = 0; j < states_.size(); ++j) sense(j);
-      in.obstacles = Span<const Obstacle<S>>(obstacles_.data(), obstacles_.size());
+      // What the UAV senses: the obstacles within the law's reach, by the grid query's own box
+      // test. Handing it every obstacle instead changed the robust law (its link blocking reads
+      // each obstacle it is given), so all pairs and the grids disagreed for it.
+      w.near_obstacles.clear();
+      const S r = reach_ + detail::query_slack(reach_, xi.cwiseAbs().maxCoeff());
+      for (const Obstacle<S>& o : obstacles_)
+        if (bounding_box(o).squared_distance(xi) <= r * r) w.near_obstacles.push_back(o);
+      in.obstacles = Span<const Obstacle<S>>(w.near_obstacles.data(), w.near_obstacles.size());
       if (steps_ > 0) swept_contacts(i, w, chunk);
     }
     in.time = time_;
@@ -458,6 +572,24 @@ class Simulator {
     in.messages = Span<const NeighbourMessage<S>>(w.inbox.data(), w.inbox.size());
     in.sensed_uavs = Span<const SensedUav<S>>(w.sensed.data(), w.sensed.size());
     return ctl.step(in, memory_[i]);  // UAV i's memory: only its own step touches it
+  }
+
+  /// UAV i's candidate lists from the grids, within range + skin and reach + skin of it now.
+  void build_lists(std::size_t i, Scratch& w, std::size_t chunk) noexcept {
+    const Vec3<S>& x = states_[i].position;
+    anchor_[i] = x;
+    if (!detail::all_finite(x)) {
+      uav_lists_.drop(i);
+      obstacle_lists_.drop(i);
+      return;
+    }
+    w.candidates.clear();
+    broadphase_.uavs_within(Span<const AgentState<S>>(states_.data(), states_.size()), i,
+                            range_ + uav_skin_, w.candidates);
+    uav_lists_.store(chunk, i, w.candidates.data(), w.candidates.size());
+    w.candidates.clear();
+    broadphase_.obstacles_near(x, reach_ + obstacle_skin_, w.candidates);
+    obstacle_lists_.store(chunk, i, w.candidates.data(), w.candidates.size());
   }
 
   /// UAV i's contacts over the step that just ended that the samples cannot see (swept.hpp):
@@ -606,6 +738,13 @@ class Simulator {
   Scenario<S> sc_;
   SimulatorOptions options_;
   bool grids_ = true;  ///< the broadphase is used: options_.broadphase and enough bodies
+  bool lists_ = false;  ///< candidate lists in use (SimulatorOptions::candidate_lists)
+  bool rebuild_lists_ = false;  ///< this step's control pass rebuilds them
+  std::size_t list_builds_ = 0;
+  S uav_skin_ = S(0), obstacle_skin_ = S(0);  ///< [m]
+  CandidateLists uav_lists_, obstacle_lists_;
+  std::vector<Vec3<S>> anchor_;           ///< each UAV's position at the last build
+  std::vector<Vec3<S>> obstacle_anchor_;  ///< each moving obstacle's (moving_ids_ order)
   std::vector<SimController<S, Distance>> controllers_;
   std::vector<AgentState<S>> states_, next_;
   std::vector<EscapeMemory<S>> memory_;  ///< the robust algorithm's, one per UAV
