@@ -479,7 +479,8 @@ class Simulator {
     for (const Link<S>& l : links) {
       const std::size_t j = static_cast<std::size_t>(l.neighbour - 1);
       __builtin_prefetch(&states_[j]);
-      __builtin_prefetch(&sc_.uavs[j].formation_offset);
+      __builtin_prefetch(&offsets_[j]);
+      __builtin_prefetch(&expected_velocity_[j]);
     }
   }
 
@@ -505,8 +506,8 @@ class Simulator {
         m.stamp = h->stamp;
         m.state = h->state;
       }
-      m.formation_offset = sc_.uavs[j].formation_offset;
-      m.expected_velocity = sc_.uavs[j].expected_velocity;
+      m.formation_offset = offsets_[j];
+      m.expected_velocity = expected_velocity_[j];
       w.inbox.push_back(m);  // within reserved capacity: no allocation
     }
     w.sensed.clear();
