@@ -3,7 +3,8 @@
 # pyproject.toml) and by scripts/test.sh, whose build tree then holds an importable package in
 # <build>/python/ (the extension next to copies of python/iapf/*.py and tools/missions.py) for the
 # python.module tests. The extension links iapf_cli_io, the CLI's loader and recorder.
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+# NumPy: its C API headers, for Controller.step()'s fast path (python/src/bindings.cpp).
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 if(NOT nanobind_DIR)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_VARIABLE _iapf_nanobind_dir OUTPUT_STRIP_TRAILING_WHITESPACE
@@ -20,6 +21,7 @@ find_package(nanobind CONFIG REQUIRED)
 set(_iapf_py_pkg "${PROJECT_BINARY_DIR}/python/iapf")
 nanobind_add_module(_core NB_STATIC src/bindings.cpp)
 target_link_libraries(_core PRIVATE iapf_cli_io)
+target_include_directories(_core SYSTEM PRIVATE ${Python_NumPy_INCLUDE_DIRS})
 iapf_configure_own_target(_core)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_iapf_py_pkg}")
 
@@ -48,7 +50,8 @@ if(SKBUILD)  # pip install .: the wheel's iapf/ folder
 endif()
 
 # Type stubs of the extension, generated from its signatures and docstrings (nanobind.stubgen),
-# imported as the top-level module `_core` from the package folder (no numpy needed for it).
+# imported as the top-level module `_core` from the package folder (which imports numpy, for
+# its C API, as the package does).
 nanobind_add_stub(iapf_core_stub MODULE _core OUTPUT "${_iapf_py_pkg}/_core.pyi"
                   PYTHON_PATH "${_iapf_py_pkg}" DEPENDS _core)
 add_dependencies(iapf_python iapf_core_stub)

@@ -14,6 +14,14 @@
 
 #include <Python.h>
 
+// numpy's C API, for step()'s fast path only (PyController::fast_view): reading an
+// array's fields directly costs ~5 ns where the buffer protocol costs ~80 ns (docs/python.md,
+// "Performance"). Compiled against numpy >= 2 headers (pyproject.toml's build requirements) for
+// numpy >= 1.22 at run time (the wheel then loads under numpy 1.x and 2.x).
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#define NPY_TARGET_VERSION NPY_1_22_API_VERSION
+#include <numpy/arrayobject.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -301,9 +309,11 @@ constexpr std::size_t kSensedColumns = 8;    // id, x y z, vx vy vz, velocity_kn
 constexpr std::size_t kObstacleColumns = 10;  // shape, x y z, radius, height, vx vy vz, (unused)
 
 /// A numpy array (or anything with the buffer protocol) read as a C-contiguous block of S: taken
-/// as it is when its format, order and dimensions fit (the common case costs one
-/// PyObject_GetBuffer, cheaper than a general ndarray conversion), else converted once with
+/// as it is when its format, order and dimensions fit (one PyObject_GetBuffer, cheaper than
+/// nanobind's general ndarray conversion), else converted once with
 /// numpy.ascontiguousarray(x, dtype). Shape mismatches raise ValueError naming the argument.
+/// time_steps() reads its input with it, and step() everything its fast path
+/// (PyController::fast_view) does not take.
 template <class S>
 class Buffer {
  public:
@@ -386,20 +396,63 @@ class PyController {
 
   nb::object step_py(S t, nb::handle state, nb::handle messages, nb::handle sensed,
                      nb::handle obstacles, nb::handle out) {
-    const Buffer<S> st(state, "state", 6, 0), ms(messages, "messages", 0, kMessageColumns),
-        se(sensed, "sensed", 0, kSensedColumns), ob(obstacles, "obstacles", 0, kObstacleColumns),
-        o3(out, "out", 3, 0, true);
-    if (!st.data()) throw nb::type_error("state: expected an array [x, y, z, vx, vy, vz]");
-    fill_raw(t, st.data(), ms.data(), ms.rows(), se.data(), se.rows(), ob.data(), ob.rows());
+    // The common case first: numpy arrays of this dtype in C order (or None), read in place.
+    Rows st, ms, se, ob, o3;
+    if (fast_view(state, 6, 0, false, st) && fast_view(messages, 0, kMessageColumns, false, ms) &&
+        fast_view(sensed, 0, kSensedColumns, false, se) &&
+        fast_view(obstacles, 0, kObstacleColumns, false, ob) && fast_view(out, 3, 0, true, o3) &&
+        st.data)
+      return finish(t, st, ms, se, ob, o3.data);
+    // Anything else: the buffer protocol, conversions and the error messages.
+    const Buffer<S> bst(state, "state", 6, 0), bms(messages, "messages", 0, kMessageColumns),
+        bse(sensed, "sensed", 0, kSensedColumns), bob(obstacles, "obstacles", 0, kObstacleColumns),
+        bo3(out, "out", 3, 0, true);
+    if (!bst.data()) throw nb::type_error("state: expected an array [x, y, z, vx, vy, vz]");
+    return finish(t, {bst.data(), 1}, {bms.data(), bms.rows()}, {bse.data(), bse.rows()},
+                  {bob.data(), bob.rows()}, bo3.data());
+  }
+
+ private:
+  static constexpr int kNpyType = std::is_same_v<S, float> ? NPY_FLOAT : NPY_DOUBLE;
+  struct Rows {
+    S* data = nullptr;
+    std::size_t rows = 0;
+  };
+
+  /// step()'s fast path: `h` is None (no rows) or exactly a numpy.ndarray of S in native byte
+  /// order, aligned, C-contiguous (and writeable if asked) of shape (rows,) (cols 0) or
+  /// (any, cols). Its data is then read in place: no buffer export, no allocation, no Python
+  /// code run. False for anything else, which then takes the general path (Buffer).
+  static bool fast_view(nb::handle h, npy_intp rows, npy_intp cols, bool writable, Rows& r) {
+    PyObject* o = h.ptr();
+    if (o == Py_None) return true;
+    if (!PyArray_CheckExact(o)) return false;
+    auto* a = reinterpret_cast<PyArrayObject*>(o);
+    const int need = writable ? NPY_ARRAY_CARRAY : NPY_ARRAY_CARRAY_RO;
+    if (PyArray_TYPE(a) != kNpyType || (PyArray_FLAGS(a) & need) != need ||
+        !PyArray_ISNOTSWAPPED(a))
+      return false;
+    if (cols == 0 ? PyArray_NDIM(a) != 1 || PyArray_DIM(a, 0) != rows
+                  : PyArray_NDIM(a) != 2 || PyArray_DIM(a, 1) != cols)
+      return false;
+    r.data = static_cast<S*>(PyArray_DATA(a));
+    r.rows = cols == 0 ? 1 : static_cast<std::size_t>(PyArray_DIM(a, 0));
+    return true;
+  }
+
+  /// The step on validated row blocks; u into `out` (returns None) or a new array.
+  nb::object finish(S t, Rows st, Rows ms, Rows se, Rows ob, S* out) {
+    fill_raw(t, st.data, ms.data, ms.rows, se.data, se.rows, ob.data, ob.rows);
     last_ = ctl_.step(in_, memory_);
     const iapf::ControlOutput<S>& o = last_;
-    if (o3.data()) {  // written in place; returning it would wrap it anew (an allocation)
-      for (int i = 0; i < 3; ++i) o3.data()[i] = o.acceleration[i];
+    if (out) {  // written in place; returning it would wrap it anew (an allocation)
+      for (int i = 0; i < 3; ++i) out[i] = o.acceleration[i];
       return nb::none();
     }
     return new_vector3(o.acceleration);
   }
 
+ public:
   /// A new numpy array (3,) holding v. numpy.empty() (cached) and a buffer write: about half the
   /// cost of exporting an nb::ndarray, the largest part of a step() call's overhead.
   static nb::object new_vector3(const iapf::Vec3<S>& v) {
@@ -660,6 +713,8 @@ void bind_controller(nb::module_& m, const char* name, const char* dtype) {
 }  // namespace
 
 NB_MODULE(_core, m) {
+  // numpy's C API table (step()'s fast path); numpy is imported here, as by the package.
+  if (_import_array() < 0) throw nb::python_error();
   m.doc() = "iapf's C++ core: scenario loading (the CLI's loader), simulation, controllers.";
   m.attr("__version__") = IAPF_VERSION_STRING;
   m.attr("MESSAGE_COLUMNS") = kMessageColumns;

@@ -339,6 +339,108 @@ def test_step_buffers_equal_step(root):
             c.step_buffers(0.0, 5, 0, 0)
 
 
+def step_arrays(sc, c, dtype):
+    """UAV 1's inputs of the diamond at t = 0 (2 messages, 3 sensed, 2 obstacles), C order."""
+    uavs = sc.uavs
+    msgs = np.array([[u["id"], 0.0, *u["position"], *u["velocity"], *u["formation_offset"],
+                      *u["expected_velocity"]] for u in uavs if u["id"] in c.neighbours],
+                    dtype=dtype)
+    sensed = np.array([[u["id"], *u["position"], *u["velocity"], 1] for u in uavs[1:]],
+                      dtype=dtype)
+    obst = np.array([[0, 135.0, 365.0, 95.0, 20.0, 1.0, 0, 0, 0, 0],
+                     [1, 60.0, 420.0, 0.0, 15.0, 150.0, 0, 0, 0, 0]], dtype=dtype)
+    state = np.concatenate([uavs[0]["position"], uavs[0]["velocity"]]).astype(dtype)
+    return state, msgs, sensed, obst
+
+
+class _Sub(np.ndarray):
+    pass
+
+
+def test_step_fast_path_equals_the_general_path(root):
+    """step() reads plain numpy arrays of its dtype (C order, aligned, native byte order) in
+    place (numpy's C API, the fast path) and everything else through the buffer protocol or a
+    conversion (the general path): the same u either way, the inputs untouched and not leaked,
+    and a new array every call."""
+    import sys
+    sc = iapf.load_scenario(root / "scenarios/diamond.yaml")
+    for dtype in (np.float64, np.float32):
+        c = sc.controller(1, dtype=dtype)
+        state, msgs, sensed, obst = step_arrays(sc, c, dtype)
+        keep = [a.copy() for a in (state, msgs, sensed, obst)]
+        refs = [sys.getrefcount(a) for a in (state, msgs, sensed, obst)]
+        u = c.step(0.0, state, msgs, sensed, obst)
+        assert u.dtype == dtype and u.shape == (3,) and u.flags.c_contiguous
+        assert u.flags.writeable and u.flags.owndata and u.base is None
+        assert sys.getrefcount(u) == 2  # only `u` holds it
+        assert np.all(np.isfinite(u)) and np.any(u != 0)
+        others = dtype is np.float64 and np.float32 or np.float64
+
+        def unaligned(a):
+            raw = np.zeros(a.nbytes + 1, dtype=np.uint8)
+            v = raw[1:].view(a.dtype).reshape(a.shape)
+            v[...] = a
+            assert not v.flags.aligned
+            return v
+
+        def readonly(a):
+            a = a.copy()
+            a.flags.writeable = False
+            return a
+
+        variants = {
+            "lists": lambda a: a.tolist(),
+            "Fortran order": np.asfortranarray,
+            "strided views": lambda a: np.repeat(a, 2, axis=-1)[..., ::2],
+            "byte-swapped": lambda a: a.astype(a.dtype.newbyteorder()),
+            "a subclass": lambda a: a.view(_Sub),
+            "unaligned": unaligned,
+            "read-only": readonly,
+            "the other dtype": lambda a: a.astype(others),
+        }
+        for name, f in variants.items():
+            args = [f(a) for a in (state, msgs, sensed, obst)]
+            # converted to the controller's dtype: what the fast path gets from that conversion
+            want = c.step(0.0, *[np.asarray(a, dtype) for a in args])
+            assert np.array_equal(c.step(0.0, *args), want), (dtype, name)
+            if name != "the other dtype" or dtype is np.float32:  # float64 -> float32 is exact
+                assert np.array_equal(want, u), (dtype, name)
+        # one argument off the fast path: the call takes the general one, same result
+        assert np.array_equal(c.step(0.0, state, msgs.tolist(), sensed, obst), u)
+        assert np.array_equal(c.step(0.0, state, msgs, sensed, np.asfortranarray(obst)), u)
+        # no rows: None, an empty (0, cols) array, an empty (0,) array or list all mean none
+        empty = c.step(0.0, state)
+        for none in (np.zeros((0, 14), dtype), np.zeros(0, dtype), []):
+            assert np.array_equal(c.step(0.0, state, none), empty)
+        assert np.array_equal(c.step(0.0, state, sensed=np.zeros((0, 8), dtype)), empty)
+        # out=: a C-contiguous writable array of the dtype, positional or keyword
+        out = np.full(3, np.nan, dtype)
+        assert c.step(0.0, state, msgs, sensed, obst, out) is None
+        assert np.array_equal(out, u)
+        out[:] = np.nan
+        assert c.step(0.0, state, msgs, sensed, obst, out=out) is None
+        assert np.array_equal(out, u)
+        for bad in (readonly(out), np.zeros(6, dtype)[::2], np.zeros(3, others),
+                    np.zeros(4, dtype), out.astype(out.dtype.newbyteorder()), [0.0, 0.0, 0.0]):
+            with pytest.raises(TypeError, match="out: expected a writable"):
+                c.step(0.0, state, msgs, sensed, obst, out=bad)
+        # the general path's errors, for arrays that pass every fast check but the shape
+        with pytest.raises(ValueError, match=r"sensed: expected an array of shape \(k, 8\)"):
+            c.step(0.0, state, msgs, np.zeros((3, 9), dtype), obst)
+        with pytest.raises(ValueError, match=r"state: expected an array of shape \(6,\)"):
+            c.step(0.0, np.zeros((1, 6), dtype))
+        with pytest.raises(ValueError, match="shape code"):
+            c.step(0.0, state, obstacles=np.array([[3, 0, 0, 0, 1, 1, 0, 0, 0, 0]], dtype))
+        # a new array every call, the inputs neither changed nor leaked
+        results = [c.step(0.0, state, msgs, sensed, obst) for _ in range(100)]
+        assert len({id(r) for r in results}) == 100
+        assert all(np.array_equal(r, u) for r in results)
+        results[0][:] = 0
+        assert np.array_equal(c.step(0.0, state, msgs, sensed, obst), u)
+        assert all(np.array_equal(x, k) for x, k in zip((state, msgs, sensed, obst), keep))
+        assert [sys.getrefcount(x) for x in (state, msgs, sensed, obst)] == refs
+
+
 def test_stubs_and_docstrings():
     pkg = Path(iapf.__file__).parent
     stub = (pkg / "_core.pyi").read_text()
