@@ -14,8 +14,9 @@
 
 #include <Python.h>
 
-// numpy's C API, for step()'s fast path only (PyController::fast_view): reading an
-// array's fields directly costs ~5 ns where the buffer protocol costs ~80 ns (docs/python.md,
+// numpy's C API, for step()'s fast path only (PyController::fast_view, new_vector3): reading an
+// array's fields directly and numpy's own PyArray_SimpleNew cost ~5 ns and ~100 ns where the
+// buffer protocol and a call of numpy.empty cost ~80 ns and ~300 ns (docs/python.md,
 // "Performance"). Compiled against numpy >= 2 headers (pyproject.toml's build requirements) for
 // numpy >= 1.22 at run time (the wheel then loads under numpy 1.x and 2.x).
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
@@ -453,22 +454,15 @@ class PyController {
   }
 
  public:
-  /// A new numpy array (3,) holding v. numpy.empty() (cached) and a buffer write: about half the
-  /// cost of exporting an nb::ndarray, the largest part of a step() call's overhead.
+  /// A new numpy array (3,) holding v, made by numpy's C API (PyArray_SimpleNew: ~0.1 µs, a
+  /// third of calling numpy.empty and a seventh of exporting an nb::ndarray).
   static nb::object new_vector3(const iapf::Vec3<S>& v) {
-    // Leaked on purpose: destroying Python objects after the interpreter ends would crash.
-    static nb::object* empty = new nb::object(nb::module_::import_("numpy").attr("empty"));
-    static nb::object* dtype = new nb::object(
-        nb::module_::import_("numpy").attr("dtype")(std::is_same_v<S, float> ? "float32"
-                                                                              : "float64"));
-    nb::object a = (*empty)(3, *dtype);
-    Py_buffer view;
-    if (PyObject_GetBuffer(a.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) != 0)
-      throw nb::python_error();
-    S* p = static_cast<S*>(view.buf);
+    npy_intp shape[1] = {3};
+    PyObject* a = PyArray_SimpleNew(1, shape, kNpyType);
+    if (!a) throw nb::python_error();
+    S* p = static_cast<S*>(PyArray_DATA(reinterpret_cast<PyArrayObject*>(a)));
     for (int i = 0; i < 3; ++i) p[i] = v[i];
-    PyBuffer_Release(&view);
-    return a;
+    return nb::steal(a);
   }
 
   /// Seconds per step of `n` C++ steps on one converted input: the reference the Python call's
