@@ -19,7 +19,11 @@ endif()
 find_package(nanobind CONFIG REQUIRED)
 
 set(_iapf_py_pkg "${PROJECT_BINARY_DIR}/python/iapf")
-nanobind_add_module(_core NB_STATIC src/bindings.cpp)
+# NOMINSIZE: nanobind compiles a module at -Os by default, and this one holds the controllers and
+# the simulator (iapf::Controller, iapf::Simulator instantiated in bindings.cpp): at -Os one
+# Controller step took ~2.5x as long as at the project's -O3 (1.0-1.2 us against 0.38-0.42 us,
+# bench/python_step.py's C++ step), for a module ~17 % smaller (917 KB against 1.1 MB).
+nanobind_add_module(_core NB_STATIC NOMINSIZE src/bindings.cpp)
 target_link_libraries(_core PRIVATE iapf_cli_io)
 target_include_directories(_core SYSTEM PRIVATE ${Python_NumPy_INCLUDE_DIRS})
 iapf_configure_own_target(_core)
