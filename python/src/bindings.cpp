@@ -539,48 +539,46 @@ class PyController {
                                   iapf::SelectableDistance{s.sc.distance_backend});
   }
 
-  /// The input from row-major buffers (the layouts of step()'s arrays).
+  /// The input from row-major buffers (the layouts of step()'s arrays). Each row is written
+  /// into its slot of the kept vectors (sized once, then reused) as one aggregate, so a member
+  /// not named here gets its default, as a new struct would.
   void fill_raw(S t, const S* state, const S* messages, std::size_t k, const S* sensed,
                 std::size_t m, const S* obstacles, std::size_t o) {
     const auto v3 = [](const S* p) { return iapf::Vec3<S>(p[0], p[1], p[2]); };
+    for (std::size_t r = 0; r < o; ++r) {
+      const S shape = obstacles[r * kObstacleColumns];
+      if (!(shape == S(0) || shape == S(1) || shape == S(2))) bad_shape(r);
+    }
     in_.time = t;
     in_.self.position = v3(state);
     in_.self.velocity = v3(state + 3);
-    inbox_.clear();
+    iapf::NeighbourMessage<S>* msg = sized(inbox_, k);
     const S* p = messages;
-    for (std::size_t r = 0; r < k; ++r, p += kMessageColumns) {
-      iapf::NeighbourMessage<S> msg;
-      msg.sender = static_cast<int>(p[0]);
-      msg.stamp = p[1];
-      msg.state.position = v3(p + 2);
-      msg.state.velocity = v3(p + 5);
-      msg.formation_offset = v3(p + 8);
-      msg.expected_velocity = v3(p + 11);
-      inbox_.push_back(msg);
-    }
-    sensed_.clear();
+    for (std::size_t r = 0; r < k; ++r, p += kMessageColumns)
+      msg[r] = {static_cast<int>(p[0]), p[1], {v3(p + 2), v3(p + 5)}, v3(p + 8), v3(p + 11)};
+    iapf::SensedUav<S>* sen = sized(sensed_, m);
     p = sensed;
     for (std::size_t r = 0; r < m; ++r, p += kSensedColumns)
-      sensed_.push_back({static_cast<int>(p[0]), v3(p + 1), v3(p + 4), p[7] != S(0)});
-    obstacles_.clear();
+      sen[r] = {static_cast<int>(p[0]), v3(p + 1), v3(p + 4), p[7] != S(0)};
+    iapf::Obstacle<S>* obs = sized(obstacles_, o);
     p = obstacles;
-    for (std::size_t r = 0; r < o; ++r, p += kObstacleColumns) {
-      if (!(p[0] == S(0) || p[0] == S(1) || p[0] == S(2)))
-        throw nb::value_error(("obstacles[" + std::to_string(r) +
-                               "][0]: expected a shape code 0 (sphere), 1 (cylinder) or 2 "
-                               "(hemisphere)")
-                                  .c_str());
-      iapf::Obstacle<S> ob;
-      ob.shape = static_cast<iapf::ObstacleShape>(static_cast<int>(p[0]));
-      ob.position = v3(p + 1);
-      ob.radius = p[4];
-      ob.height = p[5];
-      ob.velocity = v3(p + 6);
-      obstacles_.push_back(ob);
-    }
-    in_.messages = iapf::Span<const iapf::NeighbourMessage<S>>(inbox_.data(), inbox_.size());
-    in_.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(sensed_.data(), sensed_.size());
-    in_.obstacles = iapf::Span<const iapf::Obstacle<S>>(obstacles_.data(), obstacles_.size());
+    for (std::size_t r = 0; r < o; ++r, p += kObstacleColumns)
+      obs[r] = {static_cast<iapf::ObstacleShape>(static_cast<int>(p[0])), v3(p + 1), p[4], p[5],
+                v3(p + 6)};
+    in_.messages = iapf::Span<const iapf::NeighbourMessage<S>>(msg, k);
+    in_.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(sen, m);
+    in_.obstacles = iapf::Span<const iapf::Obstacle<S>>(obs, o);
+  }
+  template <class T>
+  static T* sized(std::vector<T>& v, std::size_t n) {
+    if (v.size() != n) v.resize(n);
+    return v.data();
+  }
+  [[noreturn]] static void bad_shape(std::size_t r) {
+    throw nb::value_error(("obstacles[" + std::to_string(r) +
+                           "][0]: expected a shape code 0 (sphere), 1 (cylinder) or 2 "
+                           "(hemisphere)")
+                              .c_str());
   }
 
   /// A zero-filled numpy array (numpy.zeros, so numpy owns the memory); `data` receives its
