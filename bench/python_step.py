@@ -11,7 +11,9 @@ obstacles; float64 and float32. For each: the median over --repeat rounds of
   buffers     seconds per ctl.step_buffers(t, k, m, o) on the controller's own buffers
   cpp         seconds per step of Controller.time_steps(): n steps of the same converted
               input in a C++ loop (the step itself, no Python)
-and the overhead python - cpp. Prints a Markdown table (docs/python.md, docs/performance.md).
+and the overhead python - cpp. Prints a Markdown table (docs/python.md, docs/performance.md),
+and the cost of numpy.empty(3) from Python measured the same way (what any call returning a new
+array pays at least).
 """
 import argparse
 import os
@@ -77,19 +79,24 @@ def main(argv=None):
         # timeit's lambda adds one Python call; measure it to report the step call alone
         empty = statistics.median(timeit.timeit(lambda: None, number=a.calls) / a.calls
                                   for _ in range(a.repeat))
+        # the floor of any call returning a new array: numpy.empty(3, dtype) from Python
+        npe, dt = np.empty, np.dtype(dtype)
+        alloc = statistics.median(timeit.timeit(lambda: npe(3, dt), number=a.calls) / a.calls
+                                  for _ in range(a.repeat))
         med = {n: statistics.median(v) for n, v in (("python", py), ("python_out", py_out),
                                                     ("buffers", py_buf), ("cpp", cpp))}
         rows.append((np.dtype(dtype).name, med["cpp"], med["python"] - empty,
-                     med["python_out"] - empty, med["buffers"] - empty, empty))
+                     med["python_out"] - empty, med["buffers"] - empty, empty, alloc - empty))
     print("| dtype | C++ step | `step(arrays)` | overhead | `step(arrays, out=)` | overhead | "
           "`step_buffers()` | overhead |")
     print("|---|---|---|---|---|---|---|---|")
     us = lambda x: f"{x * 1e6:.3f} µs"  # noqa: E731
-    for name, cpp, py, py_out, buf, empty in rows:
+    for name, cpp, py, py_out, buf, empty, alloc in rows:
         print(f"| {name} | {us(cpp)} | {us(py)} | {us(py - cpp)} | {us(py_out)} | "
               f"{us(py_out - cpp)} | {us(buf)} | {us(buf - cpp)} |")
     print(f"\n(medians of {a.repeat} rounds of {a.calls} calls; the loop's own lambda call, "
-          f"{rows[0][5] * 1e9:.0f} ns, is subtracted)")
+          f"{rows[0][5] * 1e9:.0f} ns, is subtracted; numpy.empty(3) from Python, measured the "
+          f"same way: {rows[0][6] * 1e9:.0f} ns float64, {rows[1][6] * 1e9:.0f} ns float32)")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}", file=sys.stderr)
     return 0
 
