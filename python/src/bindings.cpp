@@ -15,8 +15,8 @@
 #include <Python.h>
 
 // numpy's C API, for step()'s fast path only (PyController::fast_view, new_vector3): reading an
-// array's fields directly and numpy's own PyArray_SimpleNew cost ~5 ns and ~100 ns where the
-// buffer protocol and a call of numpy.empty cost ~80 ns and ~300 ns (docs/python.md,
+// array's fields directly and numpy's own PyArray_SimpleNew cost ~3 ns and ~100 ns where the
+// buffer protocol and a call of numpy.empty cost ~95 ns and ~300 ns (docs/python.md,
 // "Performance"). Compiled against numpy >= 2 headers (pyproject.toml's build requirements) for
 // numpy >= 1.22 at run time (the wheel then loads under numpy 1.x and 2.x).
 #define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
