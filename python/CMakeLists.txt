@@ -3,7 +3,8 @@
 # pyproject.toml) and by scripts/test.sh, whose build tree then holds an importable package in
 # <build>/python/ (the extension next to copies of python/iapf/*.py and tools/missions.py) for the
 # python.module tests. The extension links iapf_cli_io, the CLI's loader and recorder.
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+# NumPy: its C API headers, for Controller.step()'s fast path (python/src/bindings.cpp).
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 if(NOT nanobind_DIR)
   execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                   OUTPUT_VARIABLE _iapf_nanobind_dir OUTPUT_STRIP_TRAILING_WHITESPACE
@@ -18,8 +19,13 @@ endif()
 find_package(nanobind CONFIG REQUIRED)
 
 set(_iapf_py_pkg "${PROJECT_BINARY_DIR}/python/iapf")
-nanobind_add_module(_core NB_STATIC src/bindings.cpp)
+# NOMINSIZE: nanobind compiles a module at -Os by default, and this one holds the controllers and
+# the simulator (iapf::Controller, iapf::Simulator instantiated in bindings.cpp): at -Os one
+# Controller step took ~2.5x as long as at the project's -O3 (1.0-1.2 us against 0.38-0.42 us,
+# bench/python_step.py's C++ step), for a module ~17 % smaller (917 KB against 1.1 MB).
+nanobind_add_module(_core NB_STATIC NOMINSIZE src/bindings.cpp)
 target_link_libraries(_core PRIVATE iapf_cli_io yaml-cpp)
+target_include_directories(_core SYSTEM PRIVATE ${Python_NumPy_INCLUDE_DIRS})
 iapf_configure_own_target(_core)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_iapf_py_pkg}")
 
@@ -48,7 +54,8 @@ if(SKBUILD)  # pip install .: the wheel's iapf/ folder
 endif()
 
 # Type stubs of the extension, generated from its signatures and docstrings (nanobind.stubgen),
-# imported as the top-level module `_core` from the package folder (no numpy needed for it).
+# imported as the top-level module `_core` from the package folder (which imports numpy, for
+# its C API, as the package does).
 nanobind_add_stub(iapf_core_stub MODULE _core OUTPUT "${_iapf_py_pkg}/_core.pyi"
                   PYTHON_PATH "${_iapf_py_pkg}" DEPENDS _core)
 add_dependencies(iapf_python iapf_core_stub)

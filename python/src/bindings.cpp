@@ -14,6 +14,15 @@
 
 #include <Python.h>
 
+// numpy's C API, for step()'s fast path only (PyController::fast_view, new_vector3): reading an
+// array's fields directly and numpy's own PyArray_SimpleNew cost ~3 ns and ~100 ns where the
+// buffer protocol and a call of numpy.empty cost ~95 ns and ~300 ns (docs/python.md,
+// "Performance"). Compiled against numpy >= 2 headers (pyproject.toml's build requirements) for
+// numpy >= 1.22 at run time (the wheel then loads under numpy 1.x and 2.x).
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#define NPY_TARGET_VERSION NPY_1_22_API_VERSION
+#include <numpy/arrayobject.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -302,9 +311,11 @@ constexpr std::size_t kSensedColumns = 8;    // id, x y z, vx vy vz, velocity_kn
 constexpr std::size_t kObstacleColumns = 10;  // shape, x y z, radius, height, vx vy vz, (unused)
 
 /// A numpy array (or anything with the buffer protocol) read as a C-contiguous block of S: taken
-/// as it is when its format, order and dimensions fit (the common case costs one
-/// PyObject_GetBuffer, cheaper than a general ndarray conversion), else converted once with
+/// as it is when its format, order and dimensions fit (one PyObject_GetBuffer, cheaper than
+/// nanobind's general ndarray conversion), else converted once with
 /// numpy.ascontiguousarray(x, dtype). Shape mismatches raise ValueError naming the argument.
+/// time_steps() reads its input with it, and step() everything its fast path
+/// (PyController::fast_view) does not take.
 template <class S>
 class Buffer {
  public:
@@ -387,36 +398,72 @@ class PyController {
 
   nb::object step_py(S t, nb::handle state, nb::handle messages, nb::handle sensed,
                      nb::handle obstacles, nb::handle out) {
-    const Buffer<S> st(state, "state", 6, 0), ms(messages, "messages", 0, kMessageColumns),
-        se(sensed, "sensed", 0, kSensedColumns), ob(obstacles, "obstacles", 0, kObstacleColumns),
-        o3(out, "out", 3, 0, true);
-    if (!st.data()) throw nb::type_error("state: expected an array [x, y, z, vx, vy, vz]");
-    fill_raw(t, st.data(), ms.data(), ms.rows(), se.data(), se.rows(), ob.data(), ob.rows());
+    // The common case first: numpy arrays of this dtype in C order (or None), read in place.
+    Rows st, ms, se, ob, o3;
+    if (fast_view(state, 6, 0, false, st) && fast_view(messages, 0, kMessageColumns, false, ms) &&
+        fast_view(sensed, 0, kSensedColumns, false, se) &&
+        fast_view(obstacles, 0, kObstacleColumns, false, ob) && fast_view(out, 3, 0, true, o3) &&
+        st.data)
+      return finish(t, st, ms, se, ob, o3.data);
+    // Anything else: the buffer protocol, conversions and the error messages.
+    const Buffer<S> bst(state, "state", 6, 0), bms(messages, "messages", 0, kMessageColumns),
+        bse(sensed, "sensed", 0, kSensedColumns), bob(obstacles, "obstacles", 0, kObstacleColumns),
+        bo3(out, "out", 3, 0, true);
+    if (!bst.data()) throw nb::type_error("state: expected an array [x, y, z, vx, vy, vz]");
+    return finish(t, {bst.data(), 1}, {bms.data(), bms.rows()}, {bse.data(), bse.rows()},
+                  {bob.data(), bob.rows()}, bo3.data());
+  }
+
+ private:
+  static constexpr int kNpyType = std::is_same_v<S, float> ? NPY_FLOAT : NPY_DOUBLE;
+  struct Rows {
+    S* data = nullptr;
+    std::size_t rows = 0;
+  };
+
+  /// step()'s fast path: `h` is None (no rows) or exactly a numpy.ndarray of S in native byte
+  /// order, aligned, C-contiguous (and writeable if asked) of shape (rows,) (cols 0) or
+  /// (any, cols). Its data is then read in place: no buffer export, no allocation, no Python
+  /// code run. False for anything else, which then takes the general path (Buffer).
+  static bool fast_view(nb::handle h, npy_intp rows, npy_intp cols, bool writable, Rows& r) {
+    PyObject* o = h.ptr();
+    if (o == Py_None) return true;
+    if (!PyArray_CheckExact(o)) return false;
+    auto* a = reinterpret_cast<PyArrayObject*>(o);
+    const int need = writable ? NPY_ARRAY_CARRAY : NPY_ARRAY_CARRAY_RO;
+    if (PyArray_TYPE(a) != kNpyType || (PyArray_FLAGS(a) & need) != need ||
+        !PyArray_ISNOTSWAPPED(a))
+      return false;
+    if (cols == 0 ? PyArray_NDIM(a) != 1 || PyArray_DIM(a, 0) != rows
+                  : PyArray_NDIM(a) != 2 || PyArray_DIM(a, 1) != cols)
+      return false;
+    r.data = static_cast<S*>(PyArray_DATA(a));
+    r.rows = cols == 0 ? 1 : static_cast<std::size_t>(PyArray_DIM(a, 0));
+    return true;
+  }
+
+  /// The step on validated row blocks; u into `out` (returns None) or a new array.
+  nb::object finish(S t, Rows st, Rows ms, Rows se, Rows ob, S* out) {
+    fill_raw(t, st.data, ms.data, ms.rows, se.data, se.rows, ob.data, ob.rows);
     last_ = ctl_.step(in_, memory_);
     const iapf::ControlOutput<S>& o = last_;
-    if (o3.data()) {  // written in place; returning it would wrap it anew (an allocation)
-      for (int i = 0; i < 3; ++i) o3.data()[i] = o.acceleration[i];
+    if (out) {  // written in place; returning it would wrap it anew (an allocation)
+      for (int i = 0; i < 3; ++i) out[i] = o.acceleration[i];
       return nb::none();
     }
     return new_vector3(o.acceleration);
   }
 
-  /// A new numpy array (3,) holding v. numpy.empty() (cached) and a buffer write: about half the
-  /// cost of exporting an nb::ndarray, the largest part of a step() call's overhead.
+ public:
+  /// A new numpy array (3,) holding v, made by numpy's C API (PyArray_SimpleNew: ~0.1 µs, a
+  /// third of calling numpy.empty and a seventh of exporting an nb::ndarray).
   static nb::object new_vector3(const iapf::Vec3<S>& v) {
-    // Leaked on purpose: destroying Python objects after the interpreter ends would crash.
-    static nb::object* empty = new nb::object(nb::module_::import_("numpy").attr("empty"));
-    static nb::object* dtype = new nb::object(
-        nb::module_::import_("numpy").attr("dtype")(std::is_same_v<S, float> ? "float32"
-                                                                              : "float64"));
-    nb::object a = (*empty)(3, *dtype);
-    Py_buffer view;
-    if (PyObject_GetBuffer(a.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) != 0)
-      throw nb::python_error();
-    S* p = static_cast<S*>(view.buf);
+    npy_intp shape[1] = {3};
+    PyObject* a = PyArray_SimpleNew(1, shape, kNpyType);
+    if (!a) throw nb::python_error();
+    S* p = static_cast<S*>(PyArray_DATA(reinterpret_cast<PyArrayObject*>(a)));
     for (int i = 0; i < 3; ++i) p[i] = v[i];
-    PyBuffer_Release(&view);
-    return a;
+    return nb::steal(a);
   }
 
   /// Seconds per step of `n` C++ steps on one converted input: the reference the Python call's
@@ -493,48 +540,46 @@ class PyController {
                                   iapf::SelectableDistance{s.sc.distance_backend});
   }
 
-  /// The input from row-major buffers (the layouts of step()'s arrays).
+  /// The input from row-major buffers (the layouts of step()'s arrays). Each row is written
+  /// into its slot of the kept vectors (sized once, then reused) as one aggregate, so a member
+  /// not named here gets its default, as a new struct would.
   void fill_raw(S t, const S* state, const S* messages, std::size_t k, const S* sensed,
                 std::size_t m, const S* obstacles, std::size_t o) {
     const auto v3 = [](const S* p) { return iapf::Vec3<S>(p[0], p[1], p[2]); };
+    for (std::size_t r = 0; r < o; ++r) {
+      const S shape = obstacles[r * kObstacleColumns];
+      if (!(shape == S(0) || shape == S(1) || shape == S(2))) bad_shape(r);
+    }
     in_.time = t;
     in_.self.position = v3(state);
     in_.self.velocity = v3(state + 3);
-    inbox_.clear();
+    iapf::NeighbourMessage<S>* msg = sized(inbox_, k);
     const S* p = messages;
-    for (std::size_t r = 0; r < k; ++r, p += kMessageColumns) {
-      iapf::NeighbourMessage<S> msg;
-      msg.sender = static_cast<int>(p[0]);
-      msg.stamp = p[1];
-      msg.state.position = v3(p + 2);
-      msg.state.velocity = v3(p + 5);
-      msg.formation_offset = v3(p + 8);
-      msg.expected_velocity = v3(p + 11);
-      inbox_.push_back(msg);
-    }
-    sensed_.clear();
+    for (std::size_t r = 0; r < k; ++r, p += kMessageColumns)
+      msg[r] = {static_cast<int>(p[0]), p[1], {v3(p + 2), v3(p + 5)}, v3(p + 8), v3(p + 11)};
+    iapf::SensedUav<S>* sen = sized(sensed_, m);
     p = sensed;
     for (std::size_t r = 0; r < m; ++r, p += kSensedColumns)
-      sensed_.push_back({static_cast<int>(p[0]), v3(p + 1), v3(p + 4), p[7] != S(0)});
-    obstacles_.clear();
+      sen[r] = {static_cast<int>(p[0]), v3(p + 1), v3(p + 4), p[7] != S(0)};
+    iapf::Obstacle<S>* obs = sized(obstacles_, o);
     p = obstacles;
-    for (std::size_t r = 0; r < o; ++r, p += kObstacleColumns) {
-      if (!(p[0] == S(0) || p[0] == S(1) || p[0] == S(2)))
-        throw nb::value_error(("obstacles[" + std::to_string(r) +
-                               "][0]: expected a shape code 0 (sphere), 1 (cylinder) or 2 "
-                               "(hemisphere)")
-                                  .c_str());
-      iapf::Obstacle<S> ob;
-      ob.shape = static_cast<iapf::ObstacleShape>(static_cast<int>(p[0]));
-      ob.position = v3(p + 1);
-      ob.radius = p[4];
-      ob.height = p[5];
-      ob.velocity = v3(p + 6);
-      obstacles_.push_back(ob);
-    }
-    in_.messages = iapf::Span<const iapf::NeighbourMessage<S>>(inbox_.data(), inbox_.size());
-    in_.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(sensed_.data(), sensed_.size());
-    in_.obstacles = iapf::Span<const iapf::Obstacle<S>>(obstacles_.data(), obstacles_.size());
+    for (std::size_t r = 0; r < o; ++r, p += kObstacleColumns)
+      obs[r] = {static_cast<iapf::ObstacleShape>(static_cast<int>(p[0])), v3(p + 1), p[4], p[5],
+                v3(p + 6)};
+    in_.messages = iapf::Span<const iapf::NeighbourMessage<S>>(msg, k);
+    in_.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(sen, m);
+    in_.obstacles = iapf::Span<const iapf::Obstacle<S>>(obs, o);
+  }
+  template <class T>
+  static T* sized(std::vector<T>& v, std::size_t n) {
+    if (v.size() != n) v.resize(n);
+    return v.data();
+  }
+  [[noreturn]] static void bad_shape(std::size_t r) {
+    throw nb::value_error(("obstacles[" + std::to_string(r) +
+                           "][0]: expected a shape code 0 (sphere), 1 (cylinder) or 2 "
+                           "(hemisphere)")
+                              .c_str());
   }
 
   /// A zero-filled numpy array (numpy.zeros, so numpy owns the memory); `data` receives its
@@ -667,6 +712,8 @@ NB_MODULE(_core, m) {
                               iapf::SurfacePoint<double>* out) noexcept {
     *out = iapf::closest_surface_point_fcl(*o, *p);
   });
+  // numpy's C API table (step()'s fast path); numpy is imported here, as by the package.
+  if (_import_array() < 0) throw nb::python_error();
   m.doc() = "iapf's C++ core: scenario loading (the CLI's loader), simulation, controllers.";
   m.attr("__version__") = IAPF_VERSION_STRING;
   m.attr("MESSAGE_COLUMNS") = kMessageColumns;
