@@ -17,6 +17,14 @@ add_executable(iapf_swarm_bench swarm_bench.cpp)
 target_link_libraries(iapf_swarm_bench PRIVATE iapf::iapf)
 iapf_configure_own_target(iapf_swarm_bench)
 
+# RVO2-3D for comparison (bench/rvo2/): only when IAPF_RVO2_DIR points at its source tree. Never
+# needed by the tests (CI has no network to fetch it).
+set(IAPF_RVO2_DIR "" CACHE PATH
+    "RVO2-3D source tree (github.com/snape/RVO2-3D) to build bench/rvo2 against; empty: none")
+if(IAPF_RVO2_DIR)
+  add_subdirectory(rvo2)
+endif()
+
 # A smoke run inside ctest when the tests are built too: every benchmark once, very briefly
 # (timings meaningless), except the N or M = 10000 rows whose set-up alone takes seconds. It
 # proves the benchmarks still build and run; scripts/bench.sh does the real measurement.
