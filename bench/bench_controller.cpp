@@ -1,14 +1,29 @@
 // One UAV's Controller<double>::step (algorithm A4, the diamond's parameters) with k graph
-// neighbours (k messages and the same k UAVs sensed) and m obstacles, all inside d_omax.
+// neighbours and m obstacles, all inside d_omax. Two benchmarks:
+//
+//  * controller_step/A4/double/k:K/m:M: k messages and the same k UAVs sensed, every sensed UAV
+//    linked (the first table of docs/performance.md, kept for comparison across versions). In a
+//    swarm that is not what a UAV sees: it senses every UAV within 100 m, most of them unlinked.
+//  * controller_step_sensed/A4/double/k:K/s:S/m:M: what a UAV in a swarm computes. k linked
+//    neighbours (k messages), s >= k sensed UAVs of which only those k are linked (the other
+//    s - k are sensed, unlinked: Eq. 22's repulsive branch only, with unlinked_weight and
+//    unlinked_distance, evaluated when closer than 10 m), m obstacles. Sensed ids are sorted, as
+//    the simulator passes them (index order), with the linked ones spread among them. The swarm
+//    benchmark (iapf_swarm_bench, k = 4 nearest linked) measures ~27-33 sensed UAVs of which
+//    ~15-18 % linked at its default density; s = 16 is the density of bench_simulator.cpp's N = M
+//    world and issue 12's figure. The issue's target row is k = 4, s = 16, m = 8.
 //
 // Geometry (seeded): the UAV at (0, 0, 100) m flying (3, -3, 0) m/s towards (450, -450, 100) m;
-// neighbours 30-60 m away (inside d_umax = 100 m, outside d_umin = 5 m), each linked with
-// a_ij = 2, d_uij = 40 m; obstacles cycle sphere (R 10 m), cylinder (R 10 m, H 200 m),
+// linked neighbours 30-60 m away (inside d_umax = 100 m, outside d_umin = 5 m), each with
+// a_ij = 2, d_uij = 40 m; unlinked sensed UAVs uniform in volume 6-100 m away (6 m: the swarm's
+// minimum start spacing); obstacles cycle sphere (R 10 m), cylinder (R 10 m, H 200 m),
 // hemisphere (R 100 m), each placed 4-18 m from the UAV (d_omin = 2 m < d <= d_omax = 20 m), one
-// in four moving at 5 m/s. Set-up checks that every obstacle is in the repulsive branch and that
-// no barrier is hit, so the measured step runs the full Eq. 27 sum.
+// in four moving at 5 m/s. Set-up checks that every obstacle is in the repulsive branch, that no
+// barrier is hit and that exactly the k messages are used, so the measured step runs the full
+// Eq. 27 sum.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iapf/controller.hpp>
 #include <vector>
@@ -123,5 +138,100 @@ BENCHMARK(controller_step)
     ->Name("controller_step/A4/double")
     ->ArgNames({"k", "m"})
     ->ArgsProduct({{2, 4, 8, 16}, {1, 8, 64}});
+
+/// make_input(k, m) plus s - k sensed UAVs that are not linked, all sensed ids sorted.
+StepInput make_sensed_input(int k, int s_count, int m) {
+  StepInput s = make_input(k, m);
+  auto g = iapf_bench::rng(5000 + static_cast<std::uint64_t>(k) * 10000 +
+                           static_cast<std::uint64_t>(s_count) * 100 +
+                           static_cast<std::uint64_t>(m));
+  // Ids: s distinct ids in [2, 10 * s + 10], sorted; k of them (spread at random) are the linked.
+  std::vector<int> ids;
+  std::uniform_int_distribution<int> pick(2, 10 * s_count + 10);
+  while (static_cast<int>(ids.size()) < s_count) {
+    const int id = pick(g);
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+  }
+  std::sort(ids.begin(), ids.end());
+  std::vector<int> linked_ids = ids;
+  std::shuffle(linked_ids.begin(), linked_ids.end(), g);
+  linked_ids.resize(static_cast<std::size_t>(k));
+  std::sort(linked_ids.begin(), linked_ids.end());
+  // Re-label make_input's k linked UAVs (ids 2..k+1) with the chosen ids, in the same order.
+  for (int j = 0; j < k; ++j) {
+    s.setup.links[static_cast<std::size_t>(j)].neighbour = linked_ids[static_cast<std::size_t>(j)];
+    s.messages[static_cast<std::size_t>(j)].sender = linked_ids[static_cast<std::size_t>(j)];
+  }
+  std::vector<iapf::SensedUav<S>> sensed;
+  std::uniform_real_distribution<S> angle(0, 2 * M_PI), unit(0, 1);
+  std::size_t next_linked = 0;
+  for (int id : ids) {
+    if (next_linked < linked_ids.size() && linked_ids[next_linked] == id) {
+      sensed.push_back({id, s.messages[next_linked].state.position});
+      ++next_linked;
+      continue;
+    }
+    // Uniform in the shell 6-100 m: r^3 uniform; direction uniform on the sphere.
+    const S r = std::cbrt(216 + unit(g) * (1e6 - 216));
+    const S z = 2 * unit(g) - 1, a = angle(g), c = std::sqrt(1 - z * z);
+    sensed.push_back({id, s.self.position + r * Vec3<S>(c * std::cos(a), c * std::sin(a), z)});
+  }
+  s.sensed = sensed;
+  return s;
+}
+
+void controller_step_sensed(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const int s_count = static_cast<int>(state.range(1));
+  const int m = static_cast<int>(state.range(2));
+  if (s_count < k) {
+    state.SkipWithError("set-up: s < k (the linked neighbours are among the sensed)");
+    return;
+  }
+  const iapf::ControllerParams<S> params = iapf_bench::diamond_params<S>();
+  const StepInput s = make_sensed_input(k, s_count, m);
+  const iapf::Controller<S> controller(params, s.setup);
+  for (const auto& o : s.obstacles) {
+    const S d = iapf::closest_surface_point(o, s.self.position).signed_distance;
+    if (!(d > params.repulsive.d_min && d <= params.repulsive.d_max)) {
+      state.SkipWithError("set-up: an obstacle is outside the repulsive branch");
+      return;
+    }
+  }
+  for (const auto& u : s.sensed) {
+    const S d = (u.position - s.self.position).norm();
+    if (!(d > params.inter_uav.d_min && d <= params.inter_uav.d_max)) {
+      state.SkipWithError("set-up: a sensed UAV is inside d_umin or beyond d_umax");
+      return;
+    }
+  }
+  iapf::ControlInput<S> in;
+  in.time = 0;
+  in.self = s.self;
+  in.messages = iapf::Span<const iapf::NeighbourMessage<S>>(s.messages.data(), s.messages.size());
+  in.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(s.sensed.data(), s.sensed.size());
+  in.obstacles = iapf::Span<const iapf::Obstacle<S>>(s.obstacles.data(), s.obstacles.size());
+  const iapf::ControlOutput<S> check = controller.step(in);
+  if (check.barrier || check.repulsive.isZero() ||
+      check.messages_used != static_cast<unsigned>(k) || check.messages_ignored != 0) {
+    state.SkipWithError("set-up: barrier hit, no repulsion or messages not all used");
+    return;
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(in);
+    auto out = controller.step(in);
+    benchmark::DoNotOptimize(out);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["sensed"] = static_cast<double>(s_count);
+  state.counters["linked"] = static_cast<double>(k);
+}
+
+// k linked among s sensed; the target row is k = 4, s = 16, m = 8. s = 32: the swarm benchmark's
+// default density (one UAV per (50 m)^3: ~27-33 sensed).
+BENCHMARK(controller_step_sensed)
+    ->Name("controller_step_sensed/A4/double")
+    ->ArgNames({"k", "s", "m"})
+    ->ArgsProduct({{2, 4, 8}, {16, 32}, {1, 8, 64}});
 
 }  // namespace

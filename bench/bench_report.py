@@ -100,6 +100,29 @@ def gbench(path):
             print(f"| {k} | " + " | ".join(cells) + " |")
         print()
 
+    # 2b. Controller step as a UAV in a swarm computes it: k linked among s sensed.
+    sensed = {}
+    for name, bs in runs.items():
+        m = re.match(r"controller_step_sensed/A4/double/k:(\d+)/s:(\d+)/m:(\d+)$", name)
+        if m:
+            sensed[tuple(int(g) for g in m.groups())] = bs
+    if sensed:
+        ms = sorted({m for _, _, m in sensed})
+        print("### Controller::step, A4, double, k linked among s sensed UAVs "
+              "(ns per step, CPU: median [worst])\n")
+        print("| k linked | s sensed | " + " | ".join(f"m = {m}" for m in ms) + " |")
+        print("|---" * (len(ms) + 2) + "|")
+        for k, s_ in sorted({(k, s_) for k, s_, _ in sensed}):
+            cells = []
+            for m in ms:
+                if (k, s_, m) in sensed:
+                    md, w, _ = med_max(sensed[(k, s_, m)], "cpu_time")
+                    cells.append(f"{md:.0f} [{w:.0f}]")
+                else:
+                    cells.append("-")
+            print(f"| {k} | {s_} | " + " | ".join(cells) + " |")
+        print()
+
     # 3. Simulator step.
     sim = {}
     for name, bs in runs.items():
