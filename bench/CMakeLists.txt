@@ -26,13 +26,15 @@ if(IAPF_RVO2_DIR)
 endif()
 
 # A smoke run inside ctest when the tests are built too: every benchmark once, very briefly
-# (timings meaningless), except the N or M = 10000 rows whose set-up alone takes seconds. It
-# proves the benchmarks still build and run; scripts/bench.sh does the real measurement.
+# (timings meaningless), except the N or M = 10000 rows whose set-up alone takes seconds, then the
+# swarm benchmark once at N = M = 50. It proves the benchmarks still build and run;
+# scripts/bench.sh and scripts/bench-swarm.sh do the real measurement.
 # libbenchmark exits 0 on SkipWithError and on a filter that matches nothing: smoke.cmake fails
 # the test then (it reads the JSON report).
 if(IAPF_BUILD_TESTS)
   add_test(NAME bench.smoke
            COMMAND "${CMAKE_COMMAND}" "-DBENCH=$<TARGET_FILE:iapf_bench>"
+                   "-DSWARM=$<TARGET_FILE:iapf_swarm_bench>"
                    "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json"
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake" --
                    --benchmark_min_time=0.001 "--benchmark_filter=-(N:10000|M:10000)")

@@ -1,6 +1,7 @@
 # bench.smoke's driver: runs iapf_bench once and fails when the run proves nothing.
 #
-#   cmake -DBENCH=path/to/iapf_bench -DOUT=result.json [-DMIN_COUNT=N] -P smoke.cmake -- ARGS...
+#   cmake -DBENCH=path/to/iapf_bench -DOUT=result.json [-DMIN_COUNT=N]
+#         [-DSWARM=path/to/iapf_swarm_bench] -P smoke.cmake -- ARGS...
 #
 # libbenchmark (1.7.1, Debian 12) exits 0 when a benchmark calls SkipWithError (our set-up checks
 # do, e.g. "set-up: barrier hit") and when --benchmark_filter matches nothing, so its exit status
@@ -9,6 +10,12 @@
 # them reported an error; every errored benchmark is listed by name with its message. The console
 # output stays on stdout, for ctest's log. Plain CMake 3.16 (no string(JSON)): the reporter writes
 # one key per line, which the regular expressions below rely on.
+#
+# With -DSWARM, it then runs the swarm benchmark once at a tiny size (N = 50, M = 50, 1 repetition
+# of 2 steps, metrics on, 2 threads) and fails on a non-zero exit or when its output lacks the
+# world, repetition and summary lines: iapf_swarm_bench is a plain program (not Google Benchmark),
+# so its exit status is meaningful (it fails itself on a non-finite state or repetitions that
+# disagree).
 cmake_minimum_required(VERSION 3.16)
 
 if(NOT BENCH OR NOT OUT)
@@ -72,3 +79,18 @@ if(_count LESS MIN_COUNT)
                       "(does --benchmark_filter match nothing? libbenchmark still exits 0)")
 endif()
 message(STATUS "bench.smoke: ${_count} benchmarks ran, none reported an error")
+
+if(SWARM)
+  execute_process(COMMAND "${SWARM}" --n 50 --m 50 --reps 1 --steps 2 --threads 2 --metrics on
+                  RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
+  message("${_out}${_err}")
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "bench.smoke: ${SWARM} exited with ${_rc}")
+  endif()
+  foreach(_kind world rep summary)
+    if(NOT _out MATCHES "\"kind\": \"${_kind}\"")
+      message(FATAL_ERROR "bench.smoke: ${SWARM} printed no \"${_kind}\" line")
+    endif()
+  endforeach()
+  message(STATUS "bench.smoke: iapf_swarm_bench ran (N = 50, M = 50, 1 repetition)")
+endif()
