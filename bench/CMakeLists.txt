@@ -9,10 +9,10 @@ add_executable(iapf_bench
 target_link_libraries(iapf_bench PRIVATE iapf::iapf benchmark::benchmark benchmark::benchmark_main)
 iapf_configure_own_target(iapf_bench)
 
-# The swarm benchmark (docs/performance.md, "Swarm benchmark"): a plain program, not Google
-# Benchmark, because every repetition must build a fresh Simulator (Google Benchmark's
-# repetitions re-run one benchmark function on state it keeps) and report the CPU time of all
-# threads. scripts/bench-swarm.sh runs it, with RVO2-3D next to it when IAPF_RVO2_DIR is set.
+# The swarm benchmark (docs/performance.md, "Benchmarks that measure what users run"): a plain
+# program, not Google Benchmark, because every repetition must build a fresh Simulator (Google
+# Benchmark's repetitions re-run one benchmark function on state it keeps) and report the CPU time
+# of all threads. scripts/bench-swarm.sh runs it, with RVO2-3D next to it when IAPF_RVO2_DIR is set.
 add_executable(iapf_swarm_bench swarm_bench.cpp)
 target_link_libraries(iapf_swarm_bench PRIVATE iapf::iapf)
 iapf_configure_own_target(iapf_swarm_bench)

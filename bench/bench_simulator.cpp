@@ -14,6 +14,11 @@
 // iteration = one step of N UAVs, so agent-steps/s = N / wall time per iteration (bench_report.py).
 // metrics: 1 = formation metrics on (the CLI's default: every obstacle's closest approach is
 // tracked, O(M) per step), 0 = off.
+//
+// Kept for comparison with the earlier figures of docs/performance.md §3. For throughput claims
+// use iapf_swarm_bench (swarm_bench.cpp, scripts/bench-swarm.sh): this world halves the UAV
+// density as M grows, its ring graph links UAVs that are almost never within sensing range of
+// each other, and its repetitions keep stepping one simulator (issue 12).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // iapf_swarm_bench: what a user's swarm run costs, per agent-step (one UAV, one step), measured
-// the way issue 12 asks (docs/performance.md, "Swarm benchmark"):
+// the way issue 12 asks (docs/performance.md, "Benchmarks that measure what users run"):
 //
 //  * every repetition builds a FRESH iapf::Simulator from the same generated scenario (the world
 //    is generated once; building the simulator is not timed), runs 3 warm-up steps, then times

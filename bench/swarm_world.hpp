@@ -1,4 +1,4 @@
-// The swarm benchmark's world (iapf_swarm_bench, docs/performance.md "Swarm benchmark"): N UAVs
+// The swarm benchmark's world (iapf_swarm_bench, docs/performance.md, issue 12): N UAVs
 // and M obstacles as an iapf::Scenario, plus the statistics that say what each UAV's control step
 // sees in it (UAVs sensed, how many of them are linked, obstacles in range).
 //
@@ -12,16 +12,18 @@
 //    each one senses while it added obstacles.)
 //  * What each UAV sees does not depend on N at fixed M / N: a band of fixed height keeps the
 //    ground obstacles' share of the volume fixed. In a cube the towers (cylinders through the
-//    whole height) cover a ground fraction that grows like N^(1/3) at fixed M / N (~40 % of the
-//    ground at N = M = 10^4, ~86 % at 10^5 with the 5 m clearance), and starts crowd into what is
-//    left. For the same reason a target that is not clear is moved (see below) instead of
-//    rejecting its start: targets 200 m along +x beyond the obstacle field are always clear, so
-//    rejecting made starts pile up near that edge (62 UAVs sensed at N = M = 10^5 instead of 32).
+//    whole height) cover a ground fraction that grows like N^(1/3) at fixed M / N (~60 % of the
+//    ground at N = M = 10^4, ~86 % at 10^5 with the 5 m clearance): the obstacles within d_omax
+//    double from 4.8 to 10.2 per UAV. For the same reason a target that is not clear is moved
+//    (see below) instead of rejecting its start: targets 200 m along +x beyond the obstacle
+//    field are always clear, so rejecting made starts pile up near that edge (in a cube at
+//    N = M = 10^5: 62 UAVs sensed, 34 with moved targets).
 //  * The graph is formation-like: each UAV linked to its k nearest UAVs at the start (k = 4,
 //    the undirected union of those links), like a formation whose links join nearby members. The
 //    ring over random ids (i +- 1, i +- 2) linked UAVs that are almost never within sensing range
-//    of each other (at N = 10^4, 0.007 of the sensed UAVs), so the consensus term ran on far-away
-//    data and the inter-UAV field saw no linked pair. --graph ring keeps it, for comparison.
+//    of each other (0.007 of the sensed UAVs in issue 12's measurement, 0.0004 in this world at
+//    N = M = 10^4), so the consensus term ran on far-away data and the inter-UAV field almost
+//    never saw a linked pair. --graph ring keeps it, for comparison.
 //  * Generation uses bench-local buckets, not the library's grids (spatial_grid.hpp,
 //    box_grid.hpp), so the benchmark keeps compiling while the broadphase is rewritten.
 //

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The swarm benchmarks of issue 12 (docs/performance.md, "Swarm benchmark"): iapf_swarm_bench and,
+# The swarm benchmarks of issue 12 (docs/performance.md, issue 12): iapf_swarm_bench and,
 # when an RVO2-3D source tree is given, RVO2-3D's default and LTO builds on the same UAVs, run
 # interleaved in one run, then a markdown table of medians and paired ratios.
 #
