@@ -79,9 +79,11 @@ MUTATIONS=(
 "3b ;; 3 ;; a worker thread writes wrong controls ;; include/iapf/sim/simulator.hpp ;; iapf_sim ;; ctest ;; ^cli\.threads\. ;; s/outputs_\[i\] = control\(i, w, c\);/outputs_[i] = control(i, w, c); if (worker != 0) outputs_[i].acceleration *= S(1.0001);/"
 # 4. The no-allocation proofs refuse to build under NDEBUG.
 "4a ;; 4 ;; no_alloc built with -DNDEBUG ;; - ;; - ;; ndebug ;; tests/no_alloc"
-# 5. bench.smoke fails on SkipWithError and on a filter that matches nothing.
+# 5. bench.smoke fails on SkipWithError, on a filter that matches nothing and when the swarm
+#    benchmark fails.
 "5a ;; 5 ;; a benchmark's set-up check fails (SkipWithError) ;; bench/bench_controller.cpp ;; iapf_bench ;; ctest ;; ^bench\.smoke$ ;; s/check\.messages_used != static_cast<unsigned>\(k\)\)/check.messages_used == static_cast<unsigned>(k))/"
 "5b ;; 5 ;; bench.smoke's filter matches no benchmark ;; bench/CMakeLists.txt ;; iapf_bench ;; ctest ;; ^bench\.smoke$ ;; s/--benchmark_filter=-\(N:10000\|M:10000\)/--benchmark_filter=NoSuchBenchmark/"
+"5c ;; 5 ;; the swarm benchmark exits 1 (a state it calls non-finite) ;; bench/swarm_bench.cpp ;; iapf_swarm_bench ;; ctest ;; ^bench\.smoke$ ;; s/    if \(!finite\) \{/    if (finite) {/"
 # 6. Invalid fixtures: empty expectations rejected, error counts pinned. (6c adds a distinct
 #    message: the loader drops exact duplicates, so a plain repeat would change nothing.)
 "6a ;; 6 ;; an empty '# expect:' in a fixture ;; tests/cli/invalid/dt_zero.yaml ;; - ;; ctest ;; ^cli\.invalid\.dt_zero$ ;; s/^# expect: .*/# expect:/"
