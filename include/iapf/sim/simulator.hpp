@@ -135,6 +135,13 @@ class Simulator {
     link_start_.assign(n + 1, 0);
     for (std::size_t k = 0; k < n; ++k)
       link_start_[k + 1] = link_start_[k] + controllers_[k].setup().links.size();
+    // Every UAV's link targets in one array, in UAV order: the pass visits UAVs in spatial
+    // order, and each controller's own link list was a cache miss of its own (perf).
+    link_neighbour_.resize(link_start_[n]);
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t l = 0; l < controllers_[k].setup().links.size(); ++l)
+        link_neighbour_[link_start_[k] + l] =
+            static_cast<std::uint32_t>(controllers_[k].setup().links[l].neighbour - 1);
     if (!ideal_links_) radio_.reset(sc_.communication, sc_.dt, link_start_[n]);
     achieved_.assign(lag_ ? n : 0, Vec3<S>::Zero());
     states_.resize(n);
@@ -474,10 +481,8 @@ class Simulator {
     __builtin_prefetch(&states_[i]);
   }
   void prefetch_links(std::size_t i) const noexcept {
-    const auto& links = controllers_[i].setup().links;
-    if (!links.empty()) __builtin_prefetch(links.data());
-    for (const Link<S>& l : links) {
-      const std::size_t j = static_cast<std::size_t>(l.neighbour - 1);
+    for (std::size_t e = link_start_[i]; e < link_start_[i + 1]; ++e) {
+      const std::size_t j = link_neighbour_[e];
       __builtin_prefetch(&states_[j]);
       __builtin_prefetch(&offsets_[j]);
       __builtin_prefetch(&expected_velocity_[j]);
@@ -489,17 +494,16 @@ class Simulator {
     const SimController<S, Distance>& ctl = controllers_[i];
     const Vec3<S>& xi = states_[i].position;
     w.inbox.clear();
-    const std::vector<Link<S>>& links = ctl.setup().links;
-    for (std::size_t k = 0; k < links.size(); ++k) {
-      const Link<S>& l = links[k];
-      const std::size_t j = static_cast<std::size_t>(l.neighbour - 1);
+    const std::size_t first_link = link_start_[i], links = link_start_[i + 1] - first_link;
+    for (std::size_t k = 0; k < links; ++k) {
+      const std::size_t j = link_neighbour_[first_link + k];
       NeighbourMessage<S> m;
-      m.sender = l.neighbour;
+      m.sender = static_cast<int>(j) + 1;
       if (ideal_links_) {
         m.stamp = time_;  // assumption 2: no delay, no loss
         m.state = self_view(j);
       } else {  // this link's radio: send this step's broadcast, deliver what has arrived
-        const std::size_t e = link_start_[i] + k;
+        const std::size_t e = first_link + k;
         radio_.update(e, i + 1, j + 1, xi, states_[j].position, [&] { return self_view(j); });
         const typename LinkModel<S>::Held* h = radio_.held(e);
         if (!h) continue;  // nothing delivered on this link yet
@@ -783,6 +787,7 @@ class Simulator {
   bool noise_ = false;       ///< sensing_noise.enabled()
   bool lag_ = false;         ///< dynamics.acceleration_lag > 0
   std::vector<std::size_t> link_start_;  ///< n + 1: UAV i's links are [start[i], start[i + 1])
+  std::vector<std::uint32_t> link_neighbour_;  ///< link e's neighbour (0-based), setup order
   LinkModel<S> radio_;
   std::vector<Vec3<S>> achieved_;  ///< the lag's state per UAV (empty without a lag)
 };
