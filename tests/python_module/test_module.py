@@ -164,7 +164,9 @@ def test_bad_arguments_are_clear_errors(root):
 
 
 def test_simulate_releases_the_gil(root):
-    sc = iapf.load_scenario(root / "scenarios/diamond.yaml", {"time.dt": 0.005})
+    # dt 0.001 s: ~80 000 steps, ~0.15 s on this VM (dt 0.005 s took 48 ms once the diamond's
+    # step got faster, too short to tell a released GIL from a held one).
+    sc = iapf.load_scenario(root / "scenarios/diamond.yaml", {"time.dt": 0.001})
     ticks = 0
     done = threading.Event()
 
