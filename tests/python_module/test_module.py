@@ -190,13 +190,16 @@ def test_simulate_releases_the_gil(root):
 def test_keyboard_interrupt_stops_a_run(root):
     """Ctrl-C during simulate(): _thread.interrupt_main() trips the same flag as SIGINT."""
     import _thread
+    # The whole 300 s at dt 0.0005 s (600 000 steps, ~1 s here): stopping at arrival, the run
+    # ended before the timer once the diamond's step got faster (0.27 s).
     sc = iapf.load_scenario(root / "scenarios/diamond.yaml",
-                            {"time.dt": 0.0005, "time.duration": 300})
+                            {"time.dt": 0.0005, "time.duration": 300,
+                             "stop.when_all_arrived": False})
     timer = threading.Timer(0.3, _thread.interrupt_main)
     start = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        iapf.simulate(sc, threads=1, tables=[])  # ~4-6 s to the end here
+        iapf.simulate(sc, threads=1, tables=[])
     timer.join()
     assert time.perf_counter() - start < 2.0
 
