@@ -49,7 +49,8 @@ std::string load_fcl_backend() {
     }
     using AbiFn = const IapfFclBackendAbi* (*)() noexcept;
     const auto abi = reinterpret_cast<AbiFn>(::dlsym(handle, "iapf_fcl_backend_abi"));
-    const auto query = reinterpret_cast<FclQuery>(::dlsym(handle, "iapf_fcl_closest_surface_point"));
+    const auto query =
+        reinterpret_cast<FclQuery>(::dlsym(handle, "iapf_fcl_closest_surface_point"));
     if (!abi || !query) {
       tried += path + ": not an iapf FCL backend (missing entry points)";
       ::dlclose(handle);

@@ -99,10 +99,10 @@ Exit status:
 
 Output safety: the five files replace an earlier run's only when all five are written out
 (with --durable: and on disk), so a failed or interrupted run (any signal but SIGKILL, a
-full disk, ulimit -f) leaves the earlier results as they were and no temporary file. One run at a time writes into
-DIR: a second fails at once (the lock DIR/.iapf_sim.lock, released when the run ends, even by
-SIGKILL). Temporaries are created exclusively, never through a symbolic link; one left by a
-killed run is removed.
+full disk, ulimit -f) leaves the earlier results as they were and no temporary file. One
+run at a time writes into DIR: a second fails at once (the lock DIR/.iapf_sim.lock, released
+when the run ends, even by SIGKILL). Temporaries are created exclusively, never through a
+symbolic link; one left by a killed run is removed.
 )";
 
 volatile std::sig_atomic_t g_signal = 0;

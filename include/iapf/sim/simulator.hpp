@@ -306,7 +306,9 @@ class Simulator {
   /// close_pairs are kept up to date (obstacle_nearest and inside_pairs feed only the metrics,
   /// and cost O(m) per step).
   const Proximity<S>& proximity() const noexcept { return proximity_; }
-  const SimController<S, Distance>& controller(std::size_t k) const noexcept { return controllers_[k]; }
+  const SimController<S, Distance>& controller(std::size_t k) const noexcept {
+    return controllers_[k];
+  }
   /// The radio's per-link state and counts (empty when scenario().communication is ideal()).
   /// Link e = link_index(i, k) is UAV i's k-th link (0-based i, controller(i).setup().links[k]).
   const LinkModel<S>& links() const noexcept { return radio_; }
