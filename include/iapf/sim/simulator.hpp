@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -228,6 +229,13 @@ class Simulator {
       lists_ = std::isfinite(range_ + uav_skin_) && std::isfinite(reach_ + obstacle_skin_);
     }
     if (lists_) {
+      // The largest coordinate any obstacle's box reaches over its track (for lists_expired()).
+      for (std::size_t o = 0; o < m; ++o)
+        for (const S t : {S(0), std::numeric_limits<S>::max()}) {
+          const Box3<S> b = bounding_box(sc_.obstacles[o].at(t));
+          const S a = std::max(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff());
+          if (a > obstacle_magnitude_) obstacle_magnitude_ = a;
+        }
       uav_lists_.reset(n, uav_chunks_);
       obstacle_lists_.reset(n, uav_chunks_);
       anchor_.assign(n, Vec3<S>::Zero());
@@ -455,25 +463,33 @@ class Simulator {
   /// Whether some body may have moved far enough since the lists were built to make one of
   /// them miss a body within range: a UAV list holds while two UAVs together moved less than
   /// the UAV skin (2 max |x_i - anchor_i|), an obstacle list while a UAV and an obstacle did
-  /// (max |x_i - anchor_i| + max |c_o - anchor_o|) less than the obstacle skin. Rounding of the
-  /// distances is covered by the margin (1e-6 of the skin; the query slack holds the rest).
+  /// (max |x_i - anchor_i| + max |c_o - anchor_o|) less than the obstacle skin. The margin
+  /// covers the rounding of those distances, which grows with the coordinates (in float at
+  /// 1e7 m it exceeds any skin: then the lists are rebuilt at every step, still exact).
   bool lists_expired() const noexcept {
-    S uav2 = S(0);
+    S uav2 = S(0), magnitude = obstacle_magnitude_;
     for (std::size_t i = 0; i < states_.size(); ++i) {
       const Vec3<S>& x = states_[i].position;
       if (!detail::all_finite(x)) continue;  // senses nothing, and nobody senses it
       if (!detail::all_finite(anchor_[i])) return true;  // unlisted at the last build
       const S d2 = (x - anchor_[i]).squaredNorm();
       if (d2 > uav2) uav2 = d2;
+      const S a = x.cwiseAbs().maxCoeff();
+      if (a > magnitude) magnitude = a;
     }
     S obstacle2 = S(0);
     for (std::size_t k = 0; k < moving_ids_.size(); ++k) {
       const S d2 = (obstacles_[moving_ids_[k]].position - obstacle_anchor_[k]).squaredNorm();
-      if (!(d2 <= obstacle2)) obstacle2 = d2;  // NaN too: then always expired
+      if (!std::isfinite(d2)) return true;
+      if (d2 > obstacle2) obstacle2 = d2;
     }
-    const S margin = S(1) - S(1e-6);
     const S du = std::sqrt(uav2), dobst = std::sqrt(obstacle2);
-    return !(S(2) * du <= margin * uav_skin_) || !(du + dobst <= margin * obstacle_skin_);
+    const auto margin = [&](S skin, S radius) {
+      return S(1e-6) * skin +
+             S(64) * std::numeric_limits<S>::epsilon() * (magnitude + radius + skin);
+    };
+    return !(S(2) * du <= uav_skin_ - margin(uav_skin_, range_)) ||
+           !(du + dobst <= obstacle_skin_ - margin(obstacle_skin_, reach_));
   }
 
   void prefetch_controller(std::size_t i) const noexcept {
@@ -749,6 +765,7 @@ class Simulator {
   bool rebuild_lists_ = false;  ///< this step's control pass rebuilds them
   std::size_t list_builds_ = 0;
   S uav_skin_ = S(0), obstacle_skin_ = S(0);  ///< [m]
+  S obstacle_magnitude_ = S(0);  ///< [m] the largest coordinate of an obstacle's box, any time
   CandidateLists uav_lists_, obstacle_lists_;
   std::vector<Vec3<S>> anchor_;           ///< each UAV's position at the last build
   std::vector<Vec3<S>> obstacle_anchor_;  ///< each moving obstacle's (moving_ids_ order)
