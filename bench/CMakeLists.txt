@@ -39,4 +39,9 @@ if(IAPF_BUILD_TESTS)
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake" --
                    --benchmark_min_time=0.001 "--benchmark_filter=-(N:10000|M:10000)")
   set_tests_properties(bench.smoke PROPERTIES LABELS bench TIMEOUT 300)
+  # Float: the grids and candidate lists fly the swarm the all-pairs scan flies (same end state).
+  add_test(NAME bench.swarm_float_lists
+           COMMAND "${CMAKE_COMMAND}" "-DSWARM=$<TARGET_FILE:iapf_swarm_bench>"
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/same_end_state.cmake")
+  set_tests_properties(bench.swarm_float_lists PROPERTIES LABELS bench TIMEOUT 300)
 endif()
