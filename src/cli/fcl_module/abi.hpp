@@ -31,7 +31,8 @@ inline IapfFclBackendAbi this_fcl_abi() noexcept {
 }
 
 inline bool same_abi(const IapfFclBackendAbi& a, const IapfFclBackendAbi& b) noexcept {
-  return std::strcmp(a.version, b.version) == 0 && a.obstacle_size == b.obstacle_size &&
+  return a.version && b.version && std::strcmp(a.version, b.version) == 0 &&
+         a.obstacle_size == b.obstacle_size &&
          a.vec3_size == b.vec3_size && a.surface_point_size == b.surface_point_size;
 }
 
