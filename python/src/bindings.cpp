@@ -550,6 +550,10 @@ class PyController {
       const S shape = obstacles[r * kObstacleColumns];
       if (!(shape == S(0) || shape == S(1) || shape == S(2))) bad_shape(r);
     }
+    // Ids become int: a NaN, an infinity or a value beyond int's range has no conversion (it
+    // is undefined behaviour in C++), so it is an error before anything is written.
+    for (std::size_t r = 0; r < k; ++r) check_id("messages", r, messages[r * kMessageColumns]);
+    for (std::size_t r = 0; r < m; ++r) check_id("sensed", r, sensed[r * kSensedColumns]);
     in_.time = t;
     in_.self.position = v3(state);
     in_.self.velocity = v3(state + 3);
@@ -574,6 +578,14 @@ class PyController {
   static T* sized(std::vector<T>& v, std::size_t n) {
     if (v.size() != n) v.resize(n);
     return v.data();
+  }
+  static void check_id(const char* table, std::size_t r, S id) {
+    // Both bounds exactly representable in float and double; truncation toward zero as before.
+    if (id > S(-2147483648.0) && id < S(2147483520.0)) return;
+    throw nb::value_error((std::string(table) + "[" + std::to_string(r) +
+                           "][0]: expected a UAV id (an integer in int's range), got " +
+                           std::to_string(static_cast<double>(id)))
+                              .c_str());
   }
   [[noreturn]] static void bad_shape(std::size_t r) {
     throw nb::value_error(("obstacles[" + std::to_string(r) +

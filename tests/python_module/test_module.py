@@ -300,6 +300,24 @@ def test_controller_buffers_and_out(root):
         c.step(0.0, state, np.zeros((1, 13)))
     with pytest.raises(ValueError, match="shape code"):
         c.step(0.0, state, obstacles=np.array([[7.0, 0, 0, 0, 1, 1, 0, 0, 0, 0]]))
+    # An id that has no int (NaN, infinite, beyond int's range) is an error, in both dtypes and
+    # on both paths (a plain array; a list), before anything reaches the controller.
+    for dtype in (np.float64, np.float32):
+        cd = sc.controller(1, dtype=dtype)
+        for bad in (np.nan, np.inf, -np.inf, 3e9, -3e9):
+            msg = np.zeros((1, 14), dtype=dtype)
+            msg[0, 0] = bad
+            with pytest.raises(ValueError, match=r"messages\[0\]\[0\]: expected a UAV id"):
+                cd.step(0.0, state.astype(dtype), msg)
+            sen = np.zeros((2, 8), dtype=dtype)
+            sen[:, 0] = [2, bad]
+            with pytest.raises(ValueError, match=r"sensed\[1\]\[0\]: expected a UAV id"):
+                cd.step(0.0, state.astype(dtype), None, sen)
+            with pytest.raises(ValueError, match=r"sensed\[1\]\[0\]: expected a UAV id"):
+                cd.step(0.0, list(state), None, sen.tolist())
+        ok = np.zeros((1, 8), dtype=dtype)
+        ok[0, 0] = -1  # "not identified" stays valid
+        assert np.all(np.isfinite(cd.step(0.0, state.astype(dtype), None, ok)))
     assert c.time_steps(0.0, state, n=1000) > 0
     # other dtypes, orders and sequences are converted; the result is the same
     wide = np.zeros((6, 2))
