@@ -545,7 +545,8 @@ class Simulator {
     };
     ControlInput<S> in;
     if (grids_) {
-      // One grid pass: the sensed set, and this UAV's part of the run metrics' proximity.
+      // The sensed set, and this UAV's part of the run metrics' proximity: from its candidate
+      // list, or one grid pass when it has none.
       const Span<const AgentState<S>> all(states_.data(), states_.size());
       if (rebuild_lists_) build_lists(i, w, chunk);
       w.ids.clear();
