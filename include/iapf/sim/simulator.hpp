@@ -40,6 +40,13 @@
 #include "iapf/sim/swept.hpp"
 #include "iapf/sim/thread_pool.hpp"
 
+// A hint to fetch memory early; nothing on compilers without the builtin.
+#if defined(__GNUC__) || defined(__clang__)
+#define IAPF_PREFETCH(address) __builtin_prefetch(address)
+#else
+#define IAPF_PREFETCH(address) ((void)(address))
+#endif
+
 namespace iapf {
 
 /// Thrown by Simulator for an invalid scenario; issues() lists every problem with its key path.
@@ -495,15 +502,15 @@ class Simulator {
   void prefetch_controller(std::size_t i) const noexcept {
     const char* p = reinterpret_cast<const char*>(&controllers_[i]);
     for (std::size_t b = 0; b < sizeof(SimController<S, Distance>); b += 64)
-      __builtin_prefetch(p + b);
-    __builtin_prefetch(&states_[i]);
+      IAPF_PREFETCH(p + b);
+    IAPF_PREFETCH(&states_[i]);
   }
   void prefetch_links(std::size_t i) const noexcept {
     for (std::size_t e = link_start_[i]; e < link_start_[i + 1]; ++e) {
       const std::size_t j = link_neighbour_[e];
-      __builtin_prefetch(&states_[j]);
-      __builtin_prefetch(&offsets_[j]);
-      __builtin_prefetch(&expected_velocity_[j]);
+      IAPF_PREFETCH(&states_[j]);
+      IAPF_PREFETCH(&offsets_[j]);
+      IAPF_PREFETCH(&expected_velocity_[j]);
     }
   }
 
