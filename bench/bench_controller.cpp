@@ -101,25 +101,37 @@ StepInput make_input(int k, int m) {
   return s;
 }
 
-void controller_step(benchmark::State& state) {
-  const int k = static_cast<int>(state.range(0));
-  const int m = static_cast<int>(state.range(1));
-  const iapf::ControllerParams<S> params = iapf_bench::diamond_params<S>();
-  const StepInput s = make_input(k, m);
-  const iapf::Controller<S> controller(params, s.setup);
-  for (const auto& o : s.obstacles) {
-    const S d = iapf::closest_surface_point(o, s.self.position).signed_distance;
-    if (!(d > params.repulsive.d_min && d <= params.repulsive.d_max)) {
-      state.SkipWithError("set-up: an obstacle is outside the repulsive branch");
-      return;
-    }
-  }
+/// The controller's input, viewing `s` (which must outlive it), at t = 0.
+iapf::ControlInput<S> control_input(const StepInput& s) {
   iapf::ControlInput<S> in;
   in.time = 0;
   in.self = s.self;
   in.messages = iapf::Span<const iapf::NeighbourMessage<S>>(s.messages.data(), s.messages.size());
   in.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(s.sensed.data(), s.sensed.size());
   in.obstacles = iapf::Span<const iapf::Obstacle<S>>(s.obstacles.data(), s.obstacles.size());
+  return in;
+}
+
+/// Whether every obstacle is in Eq. 18's repulsive branch: d_omin < d <= d_omax.
+bool in_repulsive_branch(const StepInput& s, const iapf::ControllerParams<S>& params) {
+  for (const auto& o : s.obstacles) {
+    const S d = iapf::closest_surface_point(o, s.self.position).signed_distance;
+    if (!(d > params.repulsive.d_min && d <= params.repulsive.d_max)) return false;
+  }
+  return true;
+}
+
+void controller_step(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const int m = static_cast<int>(state.range(1));
+  const iapf::ControllerParams<S> params = iapf_bench::diamond_params<S>();
+  const StepInput s = make_input(k, m);
+  const iapf::Controller<S> controller(params, s.setup);
+  if (!in_repulsive_branch(s, params)) {
+    state.SkipWithError("set-up: an obstacle is outside the repulsive branch");
+    return;
+  }
+  iapf::ControlInput<S> in = control_input(s);
   const iapf::ControlOutput<S> check = controller.step(in);
   if (check.barrier || check.repulsive.isZero() ||
       check.messages_used != static_cast<unsigned>(k)) {
@@ -191,12 +203,9 @@ void controller_step_sensed(benchmark::State& state) {
   const iapf::ControllerParams<S> params = iapf_bench::diamond_params<S>();
   const StepInput s = make_sensed_input(k, s_count, m);
   const iapf::Controller<S> controller(params, s.setup);
-  for (const auto& o : s.obstacles) {
-    const S d = iapf::closest_surface_point(o, s.self.position).signed_distance;
-    if (!(d > params.repulsive.d_min && d <= params.repulsive.d_max)) {
-      state.SkipWithError("set-up: an obstacle is outside the repulsive branch");
-      return;
-    }
+  if (!in_repulsive_branch(s, params)) {
+    state.SkipWithError("set-up: an obstacle is outside the repulsive branch");
+    return;
   }
   for (const auto& u : s.sensed) {
     const S d = (u.position - s.self.position).norm();
@@ -205,12 +214,7 @@ void controller_step_sensed(benchmark::State& state) {
       return;
     }
   }
-  iapf::ControlInput<S> in;
-  in.time = 0;
-  in.self = s.self;
-  in.messages = iapf::Span<const iapf::NeighbourMessage<S>>(s.messages.data(), s.messages.size());
-  in.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(s.sensed.data(), s.sensed.size());
-  in.obstacles = iapf::Span<const iapf::Obstacle<S>>(s.obstacles.data(), s.obstacles.size());
+  iapf::ControlInput<S> in = control_input(s);
   const iapf::ControlOutput<S> check = controller.step(in);
   if (check.barrier || check.repulsive.isZero() ||
       check.messages_used != static_cast<unsigned>(k) || check.messages_ignored != 0) {

@@ -298,19 +298,9 @@ int run(const Options& o) {
         o.steps, build_s, t.wall_s, t.cpu_s, rps, cus, t.cpu_s / t.wall_s, sms, peak_mb,
         peak_per_rep ? "rep" : "process", rss_mb, finite ? "true" : "false", checksum);
     std::fflush(stdout);
-    if (!finite) {
-      std::fprintf(stderr, "iapf_swarm_bench: repetition %zu ended in a non-finite state\n", r);
+    if (!iapf_bench::same_end_state("iapf_swarm_bench", r, finite, checksum, first_checksum,
+                                    ": the simulators were not fresh or not deterministic"))
       return 1;
-    }
-    if (r == 0) {
-      first_checksum = checksum;
-    } else if (first_checksum != checksum) {
-      std::fprintf(stderr,
-                   "iapf_swarm_bench: repetition %zu ended in another state than repetition 0 "
-                   "(checksum %s, not %s): the simulators were not fresh or not deterministic\n",
-                   r, checksum, first_checksum.c_str());
-      return 1;
-    }
   }
 
   const auto sr = iapf_bench::summarize(rate), sc = iapf_bench::summarize(cpu_us),

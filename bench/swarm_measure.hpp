@@ -143,6 +143,27 @@ RepTiming time_steps(std::size_t steps, Step&& step) {
   return {w1 - w0, c1 - c0};
 }
 
+/// Every repetition builds a fresh simulator of the same world, so it must end finite and in
+/// the state the first one ended in (`checksum`; `first` keeps repetition 0's). false, after
+/// saying why on stderr as `program`, otherwise; `why` is appended to the mismatch message.
+inline bool same_end_state(const char* program, unsigned long long rep, bool finite,
+                           const char* checksum, std::string& first, const char* why = "") {
+  if (!finite) {
+    std::fprintf(stderr, "%s: repetition %llu ended in a non-finite state\n", program, rep);
+    return false;
+  }
+  if (rep == 0) {
+    first = checksum;
+    return true;
+  }
+  if (first == checksum) return true;
+  std::fprintf(stderr,
+               "%s: repetition %llu ended in another state than repetition 0 (checksum %s, "
+               "not %s)%s\n",
+               program, rep, checksum, first.c_str(), why);
+  return false;
+}
+
 /// Strict unsigned integer parsing for command lines: digits only, no sign, no overflow.
 inline bool parse_u64(const char* s, unsigned long long& out) {
   if (!s || !*s) return false;

@@ -210,19 +210,8 @@ int main(int argc, char** argv) {
         t.cpu_s, rps, cus, t.cpu_s / t.wall_s, sms, peak_mb, peak_per_rep ? "rep" : "process",
         rss_mb, finite ? "true" : "false", checksum);
     std::fflush(stdout);
-    if (!finite) {
-      std::fprintf(stderr, "rvo2_swarm: repetition %llu ended in a non-finite state\n", r);
+    if (!iapf_bench::same_end_state("rvo2_swarm", r, finite, checksum, first_checksum))
       return 1;
-    }
-    if (r == 0) {
-      first_checksum = checksum;
-    } else if (first_checksum != checksum) {
-      std::fprintf(stderr,
-                   "rvo2_swarm: repetition %llu ended in another state than repetition 0 "
-                   "(checksum %s, not %s)\n",
-                   r, checksum, first_checksum.c_str());
-      return 1;
-    }
   }
   const auto sr = iapf_bench::summarize(rate), sc = iapf_bench::summarize(cpu_us),
              ss = iapf_bench::summarize(step_ms), sp = iapf_bench::summarize(peak);

@@ -84,31 +84,10 @@ class Broadphase {
   /// One grid pass serves all three whenever some UAV is within range and safety <= range.
   Nearest<S> sense(Span<const AgentState<S>> states, std::size_t self, S range, S safety,
                    std::vector<std::uint32_t>& sensed, std::vector<IndexPair>& close) const {
-    const Vec3<S>& p = states[self].position;
-    if (!detail::all_finite(p)) return {};  // at no distance from anyone: senses nothing
-    const std::size_t first_sensed = sensed.size(), first_close = close.size();
-    const bool fused = safety <= range;
-    Nearest<S> best;
-    const S r = range + detail::query_slack(range, p.cwiseAbs().maxCoeff());
-    const S r2 = r * r;
-    grid_.for_each_near(Box3<S>{p, p}, r, [&](std::size_t j, const Vec3<S>& q) {
-      // Beyond r (> range by the slack): neither sensed nor close, and the nearest only matters
-      // when it is within range. The square root (= norm(), bit for bit) only for the rest.
-      const S d2 = (q - p).squaredNorm();
-      if (d2 > r2 || j == self) return;
-      const S d = std::sqrt(d2);
-      if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
-      if (d <= range) sensed.push_back(static_cast<std::uint32_t>(j));
-      if (fused && j > self && d < safety)
-        close.emplace_back(static_cast<std::uint32_t>(self), static_cast<std::uint32_t>(j));
-    });
-    std::sort(sensed.begin() + static_cast<std::ptrdiff_t>(first_sensed), sensed.end());
-    if (fused && best.index >= 0 && best.distance <= range) {  // the pass held the whole ball
-      std::sort(close.begin() + static_cast<std::ptrdiff_t>(first_close), close.end());
-      return best;
-    }
-    close.resize(first_close);
-    return nearest_uav(states, self, safety, close);
+    const auto grid_pass = [&](const Vec3<S>& p, S r, const auto& visit) {
+      grid_.for_each_near(Box3<S>{p, p}, r, visit);
+    };
+    return sense_over(states, self, range, safety, grid_pass, false, sensed, close);
   }
 
   /// sense() over a candidate list instead of the grid (candidate_lists.hpp): `candidates`, in
@@ -119,25 +98,10 @@ class Broadphase {
                           Span<const std::uint32_t> candidates,
                           std::vector<std::uint32_t>& sensed,
                           std::vector<IndexPair>& close) const {
-    const Vec3<S>& p = states[self].position;
-    if (!detail::all_finite(p)) return {};
-    const std::size_t first_close = close.size();
-    const bool fused = safety <= range;
-    Nearest<S> best;
-    const S r = range + detail::query_slack(range, p.cwiseAbs().maxCoeff());
-    const S r2 = r * r;
-    for (const std::uint32_t j : candidates) {
-      const Vec3<S>& q = states[j].position;
-      const S d2 = (q - p).squaredNorm();
-      if (!(d2 <= r2) || j == self || !detail::all_finite(q)) continue;
-      const S d = std::sqrt(d2);
-      if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
-      if (d <= range) sensed.push_back(j);
-      if (fused && j > self && d < safety) close.emplace_back(static_cast<std::uint32_t>(self), j);
-    }
-    if (fused && best.index >= 0 && best.distance <= range) return best;
-    close.resize(first_close);
-    return nearest_uav(states, self, safety, close);
+    const auto list_pass = [&](const Vec3<S>&, S, const auto& visit) {
+      for (const std::uint32_t j : candidates) visit(j, states[j].position);
+    };
+    return sense_over(states, self, range, safety, list_pass, true, sensed, close);
   }
 
   /// Appends to `out`, in increasing order, every UAV j != self whose position is within
@@ -245,6 +209,44 @@ class Broadphase {
   const PointGrid<S>& grid() const noexcept { return grid_; }
   /// Every UAV index once, in the grid's spatial order (see PointGrid::order()).
   const std::vector<std::uint32_t>& uav_order() const noexcept { return grid_.order(); }
+
+  /// The pass behind sense() and sense_listed(): `candidates(p, r, visit)` calls
+  /// visit(j, x_j) for a superset of the UAVs within r of p, in increasing j when `in_order`
+  /// (then nothing needs sorting).
+  template <class Candidates>
+  Nearest<S> sense_over(Span<const AgentState<S>> states, std::size_t self, S range, S safety,
+                        const Candidates& candidates, bool in_order,
+                        std::vector<std::uint32_t>& sensed,
+                        std::vector<IndexPair>& close) const {
+    const Vec3<S>& p = states[self].position;
+    if (!detail::all_finite(p)) return {};  // at no distance from anyone: senses nothing
+    const std::size_t first_sensed = sensed.size(), first_close = close.size();
+    const bool fused = safety <= range;
+    Nearest<S> best;
+    const S r = range + detail::query_slack(range, p.cwiseAbs().maxCoeff());
+    const S r2 = r * r;
+    candidates(p, r, [&](std::size_t j, const Vec3<S>& q) {
+      // Beyond r (> range by the slack), or not finite: neither sensed nor close, and the
+      // nearest only matters when it is within range. The square root (= norm(), bit for bit)
+      // only for the rest.
+      const S d2 = (q - p).squaredNorm();
+      if (!(d2 <= r2) || j == self || !detail::all_finite(q)) return;
+      const S d = std::sqrt(d2);
+      if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
+      if (d <= range) sensed.push_back(static_cast<std::uint32_t>(j));
+      if (fused && j > self && d < safety)
+        close.emplace_back(static_cast<std::uint32_t>(self), static_cast<std::uint32_t>(j));
+    });
+    if (!in_order)
+      std::sort(sensed.begin() + static_cast<std::ptrdiff_t>(first_sensed), sensed.end());
+    if (fused && best.index >= 0 && best.distance <= range) {  // the pass held the whole ball
+      if (!in_order)
+        std::sort(close.begin() + static_cast<std::ptrdiff_t>(first_close), close.end());
+      return best;
+    }
+    close.resize(first_close);
+    return nearest_uav(states, self, safety, close);
+  }
 
  private:
   S initial_radius(S at_least) const noexcept {

@@ -568,9 +568,9 @@ class Simulator {
       if (lists_ && obstacle_lists_.listed(i)) {
         // Exactly the grid query's set (its box test on a superset of its candidates): the
         // robust law's link blocking reads every obstacle it is handed, not only those in range.
-        const S r = reach_ + detail::query_slack(reach_, xi.cwiseAbs().maxCoeff());
+        const S r2 = reach_squared(xi);
         for (const std::uint32_t o : obstacle_lists_.list(i))
-          if (bounding_box(obstacles_[o]).squared_distance(xi) <= r * r) w.ids.push_back(o);
+          if (bounding_box(obstacles_[o]).squared_distance(xi) <= r2) w.ids.push_back(o);
       } else {
         broadphase_.obstacles_near(xi, reach_, w.ids);
       }
@@ -592,9 +592,9 @@ class Simulator {
       // test. Handing it every obstacle instead changed the robust law (its link blocking reads
       // each obstacle it is given), so all pairs and the grids disagreed for it.
       w.near_obstacles.clear();
-      const S r = reach_ + detail::query_slack(reach_, xi.cwiseAbs().maxCoeff());
+      const S r2 = reach_squared(xi);
       for (const Obstacle<S>& o : obstacles_)
-        if (bounding_box(o).squared_distance(xi) <= r * r) w.near_obstacles.push_back(o);
+        if (bounding_box(o).squared_distance(xi) <= r2) w.near_obstacles.push_back(o);
       in.obstacles = Span<const Obstacle<S>>(w.near_obstacles.data(), w.near_obstacles.size());
       if (steps_ > 0) swept_contacts(i, w, chunk);
     }
@@ -603,6 +603,13 @@ class Simulator {
     in.messages = Span<const NeighbourMessage<S>>(w.inbox.data(), w.inbox.size());
     in.sensed_uavs = Span<const SensedUav<S>>(w.sensed.data(), w.sensed.size());
     return ctl.step(in, memory_[i]);  // UAV i's memory: only its own step touches it
+  }
+
+  /// The squared radius of Broadphase::obstacles_near(x, reach_): an obstacle whose box is
+  /// within it is handed to the controller, whichever path found it.
+  S reach_squared(const Vec3<S>& x) const noexcept {
+    const S r = reach_ + detail::query_slack(reach_, x.cwiseAbs().maxCoeff());
+    return r * r;
   }
 
   /// UAV i's candidate lists from the grids, within range + skin and reach + skin of it now.
