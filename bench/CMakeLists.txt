@@ -2,12 +2,26 @@
 # scripts/bench.sh configures build-bench/ (Release), builds and runs it (docs/performance.md).
 find_package(benchmark REQUIRED)  # Debian: libbenchmark-dev
 
+# The benchmarks' optimisation flags when they are built only to be smoke-tested (scripts/test.sh
+# passes its test programs' -O1): they compile in about half the time and still run in ctest.
+# Measurements use build-bench/ (scripts/bench.sh, scripts/bench-swarm.sh), which leaves this
+# empty: the build type's -O3.
+set(IAPF_BENCH_OPT "" CACHE STRING
+    "Optimisation flags of the benchmarks only, e.g. -O1 (empty: the build type's)")
+function(iapf_configure_bench target)
+  iapf_configure_own_target(${target})
+  if(IAPF_BENCH_OPT)
+    separate_arguments(_opt UNIX_COMMAND "${IAPF_BENCH_OPT}")
+    target_compile_options(${target} PRIVATE ${_opt})
+  endif()
+endfunction()
+
 add_executable(iapf_bench
   bench_obstacles.cpp
   bench_controller.cpp
   bench_simulator.cpp)
 target_link_libraries(iapf_bench PRIVATE iapf::iapf benchmark::benchmark benchmark::benchmark_main)
-iapf_configure_own_target(iapf_bench)
+iapf_configure_bench(iapf_bench)
 
 # The swarm benchmark (docs/performance.md, "Benchmarks that measure what users run"): a plain
 # program, not Google Benchmark, because every repetition must build a fresh Simulator (Google
@@ -15,7 +29,7 @@ iapf_configure_own_target(iapf_bench)
 # of all threads. scripts/bench-swarm.sh runs it, with RVO2-3D next to it when IAPF_RVO2_DIR is set.
 add_executable(iapf_swarm_bench swarm_bench.cpp)
 target_link_libraries(iapf_swarm_bench PRIVATE iapf::iapf)
-iapf_configure_own_target(iapf_swarm_bench)
+iapf_configure_bench(iapf_swarm_bench)
 
 # RVO2-3D for comparison (bench/rvo2/): only when IAPF_RVO2_DIR points at its source tree. Never
 # needed by the tests (CI has no network to fetch it).

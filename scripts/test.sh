@@ -6,8 +6,8 @@
 #   scripts/test.sh [--sanitize] -R cli     further arguments go to ctest
 #
 # Environment: IAPF_CMAKE_ARGS (extra configure arguments, word-split), CTEST_PARALLEL_LEVEL,
-# IAPF_TEST_OPT (the test programs' optimisation flags in the Release build, default -O1; empty:
-# -O3 like everything else),
+# IAPF_TEST_OPT (the test programs' and the benchmarks' optimisation flags in the Release build,
+# default -O1; empty: -O3 like everything else),
 # IAPF_SKIP_DEPS=1, IAPF_TEST_PYTHON=0 (no Python module, no .venv/), IAPF_CCACHE=0 (no
 # compiler cache), IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
 # "-O1 -g1").
@@ -39,10 +39,11 @@ if [[ "$sanitize" == 1 ]]; then
 else
   build_dir=build
   # The benchmarks too: ctest runs them once, briefly (bench.smoke), so they cannot rot. The test
-  # programs at -O1 (IAPF_TEST_OPT): they compile in ~60 % of the time; iapf_sim, which the cli.*
-  # tests run, and the benchmarks stay -O3 (docs/performance.md, "The test command's time").
+  # programs and the benchmarks at -O1 (IAPF_TEST_OPT): they compile in ~60 % of the time and
+  # nothing here measures them; iapf_sim, which the cli.* tests run, and the Python module stay -O3
+  # (docs/performance.md, "The test command's time"). scripts/bench*.sh measure at -O3.
   cfg=(-DCMAKE_BUILD_TYPE=Release -DIAPF_SANITIZE=OFF -DIAPF_BUILD_BENCH=ON
-       "-DIAPF_TEST_OPT=${IAPF_TEST_OPT--O1}")
+       "-DIAPF_TEST_OPT=${IAPF_TEST_OPT--O1}" "-DIAPF_BENCH_OPT=${IAPF_TEST_OPT--O1}")
 fi
 
 # The Python module (python/, docs/python.md) is built in the same tree, with the .venv/ that
