@@ -215,7 +215,11 @@ class Simulator {
     swept_uav_radius_ = sc_.safety_distance + S(2.02) * max_step_;
     per_obstacle_ = !grids_ || sc_.metrics.enabled;
     uav_obstacle_nearest_.assign(per_obstacle_ ? 0 : n, Nearest<S>());
-    for (std::size_t o = 0; o < m; ++o) obstacles_[o] = sc_.obstacles[o].at(time_);
+    obstacle_boxes_.resize(m);
+    for (std::size_t o = 0; o < m; ++o) {
+      obstacles_[o] = sc_.obstacles[o].at(time_);
+      obstacle_boxes_[o] = bounding_box(obstacles_[o]);
+    }
     if (grids_)
       // Obstacle columns twice the control reach: a range query reads 2 x 2 or 3 x 3 columns.
       broadphase_.reset(n, Span<const Obstacle<S>>(obstacles_.data(), m), moving_, S(2) * reach_);
@@ -278,8 +282,11 @@ class Simulator {
       } else {  // only the moving obstacles change (static ones: at() is constant)
         const std::size_t b = c - uav_chunks_;
         const std::size_t end = chunk_end(b, kObstacleChunk, moving_ids_.size());
-        for (std::size_t k = b * kObstacleChunk; k < end; ++k)
-          obstacles_[moving_ids_[k]] = sc_.obstacles[moving_ids_[k]].at(time_);
+        for (std::size_t k = b * kObstacleChunk; k < end; ++k) {
+          const std::uint32_t o = moving_ids_[k];
+          obstacles_[o] = sc_.obstacles[o].at(time_);
+          obstacle_boxes_[o] = bounding_box(obstacles_[o]);
+        }
       }
     });
     states_.swap(next_);
@@ -570,7 +577,7 @@ class Simulator {
         // robust law's link blocking reads every obstacle it is handed, not only those in range.
         const S r2 = reach_squared(xi);
         for (const std::uint32_t o : obstacle_lists_.list(i))
-          if (bounding_box(obstacles_[o]).squared_distance(xi) <= r2) w.ids.push_back(o);
+          if (obstacle_boxes_[o].squared_distance(xi) <= r2) w.ids.push_back(o);
       } else {
         broadphase_.obstacles_near(xi, reach_, w.ids);
       }
@@ -593,8 +600,9 @@ class Simulator {
       // each obstacle it is given), so all pairs and the grids disagreed for it.
       w.near_obstacles.clear();
       const S r2 = reach_squared(xi);
-      for (const Obstacle<S>& o : obstacles_)
-        if (bounding_box(o).squared_distance(xi) <= r2) w.near_obstacles.push_back(o);
+      for (std::size_t o = 0; o < obstacles_.size(); ++o)
+        if (obstacle_boxes_[o].squared_distance(xi) <= r2)
+          w.near_obstacles.push_back(obstacles_[o]);
       in.obstacles = Span<const Obstacle<S>>(w.near_obstacles.data(), w.near_obstacles.size());
       if (steps_ > 0) swept_contacts(i, w, chunk);
     }
@@ -662,7 +670,7 @@ class Simulator {
       for (std::size_t k = 0; k < count && !near; ++k) {
         const std::size_t o = ids[k];
         const S r = S(1.01) * max_step_ + (moving_[o] ? S(1.01) * max_obstacle_step_ : S(0));
-        near = bounding_box(obstacles_[o]).squared_distance(p1) <= r * r;
+        near = obstacle_boxes_[o].squared_distance(p1) <= r * r;
       }
       if (!near) return;
     }
@@ -677,7 +685,7 @@ class Simulator {
       // The cull on the current body first: in its frame the path stays within its step of the
       // UAV's own path. Only then the track (10^4 tracks read at random are slow).
       const S grow = moving_[o] ? S(1.01) * max_obstacle_step_ : S(0);
-      if (!(path.inflated(grow).squared_distance(bounding_box(obstacles_[o])) <= S(0))) continue;
+      if (!(path.inflated(grow).squared_distance(obstacle_boxes_[o]) <= S(0))) continue;
       const std::optional<Approach<S>> a = swept_clearance(sc_.obstacles[o], t0, t1, p0, p1, S(0));
       if (a && a->start > S(0) && a->end > S(0) && a->distance <= S(0))
         swept_obstacle_chunks_[chunk].push_back({static_cast<std::uint32_t>(i),
@@ -790,6 +798,9 @@ class Simulator {
   std::vector<Vec3<S>> targets_, offsets_, expected_velocity_;
   std::vector<ControlOutput<S>> outputs_;
   std::vector<Obstacle<S>> obstacles_;
+  /// bounding_box(obstacles_[o]), kept with them: the reach and swept-contact culls read a box
+  /// per UAV and candidate, and a small scene's all-pairs pass reads every obstacle's (perf).
+  std::vector<Box3<S>> obstacle_boxes_;
   std::vector<char> moving_;
   std::vector<std::uint32_t> moving_ids_;  ///< indices of the moving obstacles, increasing
   std::size_t moving_chunks_ = 0;
