@@ -38,6 +38,18 @@
 #                                                communication, sensing noise, acceleration lag:
 #                                                thread-independent, --check passes, and all-zero
 #                                                values write today's bytes
+#   cli.unit.*                                   tests/cli/test_*.cpp: the CLI's own C++ (the
+#                                                CSV numbers against std::to_chars)
+
+# The CLI's C++ units, laid out like src/cli (tests/cli/test_X.cpp tests src/cli/X.hpp).
+file(GLOB IAPF_CLI_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.cpp")
+if(IAPF_CLI_TEST_SOURCES)
+  add_executable(iapf_cli_tests $<TARGET_OBJECTS:iapf_catch_main> ${IAPF_CLI_TEST_SOURCES})
+  target_link_libraries(iapf_cli_tests PRIVATE iapf_cli_io Catch2::Catch2)
+  iapf_configure_test_program(iapf_cli_tests)
+  catch_discover_tests(iapf_cli_tests EXTRA_ARGS --warn NoTests TEST_PREFIX "cli.unit."
+                       PROPERTIES LABELS cli)
+endif()
 
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT Python3_Interpreter_FOUND)

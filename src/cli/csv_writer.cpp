@@ -8,13 +8,14 @@
 #include <charconv>
 #include <cstring>
 
+#include "number_format.hpp"
 #include "output_dir.hpp"
 
 namespace iapf::cli {
 
 namespace {
 constexpr std::size_t kBufferSize = std::size_t(1) << 20;  // 1 MiB per file
-constexpr std::size_t kMaxNumber = 32;                     // "-1.23456789e-308" and a comma
+constexpr std::size_t kMaxNumber = 1 + kG9Chars;           // a comma and a number
 }  // namespace
 
 CsvFile::~CsvFile() { discard(); }
@@ -80,9 +81,9 @@ void CsvFile::flush() {
 void CsvFile::field(double v) {
   reserve(kMaxNumber);
   separator();
-  const auto r = std::to_chars(buffer_.get() + used_, buffer_.get() + used_ + kMaxNumber - 1, v,
-                               std::chars_format::general, 9);
-  used_ = static_cast<std::size_t>(r.ptr - buffer_.get());
+  // std::to_chars(general, 9)'s output, in a quarter of its time (number_format.hpp): formatting
+  // was an eighth of the diamond's whole run.
+  used_ = static_cast<std::size_t>(format_g9(buffer_.get() + used_, v) - buffer_.get());
 }
 
 void CsvFile::field(long long v) {

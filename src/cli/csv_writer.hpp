@@ -49,7 +49,7 @@
 //   formation_error            ||x_hat_a - x_hat_b|| [m] (every pair, linked or not)
 //   velocity_error             ||v_hat_a - v_hat_b|| [m/s]
 //
-// Numbers are printed with 9 significant digits (like printf %.9g) via std::to_chars: ample for
+// Numbers are printed with 9 significant digits (printf's %.9g, number_format.hpp): ample for
 // positions to a micrometre at 1 km; non-finite values print as inf, -inf or nan.
 #pragma once
 
