@@ -1118,7 +1118,9 @@ def cmd_output_size(exe, scenario, out_dir):
 def cmd_thread_limit(exe, scenario, out_dir):
     """Issue 13, item 3: std::thread throws when the system cannot create a thread; the run
     hung forever in the Simulator constructor. 1024 threads with 8 MiB stacks need 8 GiB of
-    address space, four times the limit set here, so the pool cannot start."""
+    address space, four times the limit set here, so the pool cannot start: a 300-UAV swarm,
+    which shares its steps, fails clearly. `scenario` (two UAVs) has no work to share, starts no
+    worker and runs under the same limit."""
     import resource
     shutil.rmtree(out_dir, ignore_errors=True)
 
@@ -1126,7 +1128,22 @@ def cmd_thread_limit(exe, scenario, out_dir):
         resource.setrlimit(resource.RLIMIT_STACK, (8 << 20, 8 << 20))
         resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
 
-    cmd = [exe, scenario, "--quiet", "--out", out_dir, "--threads", "1024"]
+    small_out = out_dir + "_small"
+    shutil.rmtree(small_out, ignore_errors=True)
+    cmd = [exe, scenario, "--quiet", "--out", small_out, "--threads", "1024"]
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30,
+                           universal_newlines=True, preexec_fn=limits)
+        check(p.returncode == 0, "%s: exit status %d, expected 0 (no worker needed)%s"
+              % (" ".join(cmd), p.returncode, show(p.returncode, p.stdout, p.stderr)))
+    except subprocess.TimeoutExpired:
+        check(False, "%s under a 2 GiB address-space limit: no exit within 30 s" % " ".join(cmd))
+    shutil.rmtree(small_out, ignore_errors=True)
+
+    swarm = out_dir + "_swarm.yaml"
+    with open(swarm, "w") as f:
+        f.write(swarm_yaml(300)[0])
+    cmd = [exe, swarm, "--quiet", "--out", out_dir, "--threads", "1024"]
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=30,
                            universal_newlines=True, preexec_fn=limits)
@@ -1140,6 +1157,7 @@ def cmd_thread_limit(exe, scenario, out_dir):
           "no clear message about the threads%s" % show(rc, out, err))
     check(out == "", "a summary was printed%s" % show(rc, out, err))
     check(not os.path.exists(out_dir), "the output directory was created%s" % show(rc, out, err))
+    os.remove(swarm)
 
 
 def comparable_stdout(out, out_dir):

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "support/bare_scenario.hpp"
+#include "support/crowded_scenario.hpp"
 
 using namespace iapf;
 
@@ -93,10 +94,8 @@ TEST_CASE("Simulator passes a thread that cannot be started on as std::system_er
   SimulatorOptions options;
   options.threads = 6;
   options.start_thread = failing_starter;
-  Scenario<double> sc = iapf_test::bare<double>(2);
-  iapf_test::link(sc, 0, 1);
-  sc.uavs[1].start.position = Vec3<double>(10, 0, 0);
-  sc.uavs[1].formation_offset = Vec3<double>(10, 0, 0);
+  // 100 UAVs: more than one chunk of work, so the pool starts its workers.
+  const Scenario<double> sc = iapf_test::crowded(100, 0, 400, Algorithm::iapf_consensus, 5);
   REQUIRE(validate(sc).empty());  // the only failure is the thread
   bool threw = false;
   require_ends([&] {
@@ -108,4 +107,23 @@ TEST_CASE("Simulator passes a thread that cannot be started on as std::system_er
   });
   CHECK(threw);
   CHECK(g_finished.load() == 2);
+}
+
+TEST_CASE("a Simulator with no work to share starts no worker thread", "[thread_pool][simulator]") {
+  g_started = 0;
+  g_finished = 0;
+  g_fail_at = 1;  // any start throws
+  SimulatorOptions options;
+  options.threads = 6;
+  options.start_thread = failing_starter;
+  Scenario<double> sc = iapf_test::bare<double>(2);
+  iapf_test::link(sc, 0, 1);
+  sc.uavs[1].start.position = Vec3<double>(10, 0, 0);
+  sc.uavs[1].formation_offset = Vec3<double>(10, 0, 0);
+  REQUIRE(validate(sc).empty());
+  Simulator<double> sim(sc, options);  // would throw had it started a worker
+  CHECK(sim.threads() == 1);
+  CHECK(g_started.load() == 0);
+  sim.step();
+  CHECK(sim.states()[0].position.allFinite());
 }

@@ -68,6 +68,7 @@ class ScenarioError : public std::invalid_argument {
 /// How a Simulator computes, never what: every choice gives bit-identical trajectories and metrics.
 struct SimulatorOptions {
   /// Threads stepping the UAVs, the caller's included; 0: std::thread::hardware_concurrency().
+  /// Started only for scenes with work to share (Simulator::threads()).
   unsigned threads = 1;
   /// true: grid culling, where it pays (see broadphase_min_bodies); false: every UAV checks every
   /// UAV and obstacle (the O(n^2 + n m) reference the broadphase is tested against).
@@ -173,7 +174,15 @@ class Simulator {
     }
     moving_chunks_ = (moving_ids_.size() + kObstacleChunk - 1) / kObstacleChunk;
 
-    pool_ = std::make_unique<ThreadPool>(options_.threads, options_.start_thread);
+    // The pool's workers only when a step has work to share (several UAV chunks, or many
+    // obstacles; see run_chunks): starting and joining a thread that never runs a chunk cost a
+    // small run like the diamond 0.3-0.4 ms of its ~6.5 ms.
+    uav_chunks_ = (n + kUavChunk - 1) / kUavChunk;
+    obstacle_chunks_ = (m + kObstacleChunk - 1) / kObstacleChunk;
+    const unsigned threads =
+        options_.threads != 0 ? options_.threads : std::thread::hardware_concurrency();
+    parallel_ = threads > 1 && (uav_chunks_ >= 2 || obstacle_chunks_ >= 4);
+    pool_ = std::make_unique<ThreadPool>(parallel_ ? threads : 1u, options_.start_thread);
     scratch_.resize(pool_->size());
     for (Scratch& w : scratch_) {
       w.inbox.reserve(max_links);
@@ -183,9 +192,6 @@ class Simulator {
       w.swept_ids.reserve(m);
       w.candidates.reserve(n > m ? n : m);
     }
-    uav_chunks_ = (n + kUavChunk - 1) / kUavChunk;
-    obstacle_chunks_ = (m + kObstacleChunk - 1) / kObstacleChunk;
-    parallel_ = pool_->size() > 1 && (uav_chunks_ >= 2 || obstacle_chunks_ >= 4);
     close_chunks_.resize(uav_chunks_);
     for (auto& c : close_chunks_) c.reserve(kUavChunk);
     swept_uav_chunks_.resize(uav_chunks_);
@@ -312,8 +318,9 @@ class Simulator {
   std::size_t candidate_list_overflows() const noexcept {
     return uav_lists_.overflows() + obstacle_lists_.overflows();
   }
-  /// Threads of the pool (options().threads resolved). Steps with little work (one chunk of UAVs
-  /// and few obstacles) run on the calling thread alone.
+  /// Threads stepping the UAVs, the caller's included: options().threads resolved (0: all
+  /// hardware threads) when the steps have work to share (more than 64 UAVs, or more than 768
+  /// obstacles); otherwise 1, and no worker thread is started.
   unsigned threads() const noexcept { return pool_->size(); }
   const std::vector<AgentState<S>>& states() const noexcept { return states_; }
   const std::vector<ControlOutput<S>>& outputs() const noexcept { return outputs_; }
