@@ -1,5 +1,5 @@
 // Tests include/iapf/sim/simulator.hpp.
-// The simulator at scale: the broadphase (grid + bounding-volume trees) and the thread pool change
+// The simulator at scale: the broadphase (grids, candidate lists) and the thread pool change
 // how a step is computed, never what. Every claim here is an exact (bitwise) equality with the
 // all-pairs, single-thread reference; a tolerance would hide a culled interaction. Also: the
 // simulator feeds the metrics, and a graph given as edges runs as the same graph given densely.
@@ -22,7 +22,8 @@ namespace {
 
 /// Steps both simulators `steps` times and requires every state, control output and proximity
 /// result to be the same bits at every step, then the same metrics at the end.
-void require_identical_runs(Simulator<double>& a, Simulator<double>& b, int steps) {
+template <class S>
+void require_identical_runs(Simulator<S>& a, Simulator<S>& b, int steps) {
   long interactions = 0;
   for (int k = 0; k <= steps; ++k) {
     if (k > 0) {
@@ -39,8 +40,8 @@ void require_identical_runs(Simulator<double>& a, Simulator<double>& b, int step
       interactions += a.outputs()[i].repulsive.isZero() ? 0 : 1;
       interactions += a.outputs()[i].inter_uav.isZero() ? 0 : 1;
     }
-    const Proximity<double>& pa = a.proximity();
-    const Proximity<double>& pb = b.proximity();
+    const Proximity<S>& pa = a.proximity();
+    const Proximity<S>& pb = b.proximity();
     INFO("step " << k);
     REQUIRE(same_bits(pa.separation.distance, pb.separation.distance));
     REQUIRE(pa.separation.uav_a == pb.separation.uav_a);
@@ -56,8 +57,8 @@ void require_identical_runs(Simulator<double>& a, Simulator<double>& b, int step
     }
   }
   CHECK(interactions > 0);  // the comparison covered active repulsive and inter-UAV fields
-  const FormationMetrics<double>& ma = a.metrics();
-  const FormationMetrics<double>& mb = b.metrics();
+  const FormationMetrics<S>& ma = a.metrics();
+  const FormationMetrics<S>& mb = b.metrics();
   CHECK(same_bits(ma.min_separation_seen().distance, mb.min_separation_seen().distance));
   CHECK(same_bits(ma.min_clearance_seen().distance, mb.min_clearance_seen().distance));
   CHECK(ma.uav_uav_collisions().count == mb.uav_uav_collisions().count);
@@ -121,6 +122,63 @@ TEST_CASE("candidate lists with a skin change no bit: built, reused, rebuilt as 
     CHECK(listed.candidate_list_builds() >= 3);
     CHECK(listed.candidate_list_builds() <= 100);
     CHECK(listed.candidate_list_overflows() == 0);
+  }
+}
+
+TEST_CASE("each of the candidate lists' expiry rules is needed: crossing UAVs, fast obstacles",
+          "[simulator][broadphase][candidate_lists]") {
+  // The lists expire when two UAVs together may have crossed the UAV skin, or a UAV and an
+  // obstacle the obstacle skin. In a swarm flying one way the first rule hides the second and
+  // parallel flight hides both, so each gets a world where it alone decides.
+  SECTION("the UAV skin: UAVs fly through each other, obstacles far in reach") {
+    Scenario<double> sc = crowded(120, 80, 260, Algorithm::iapf_consensus, 16);
+    // Each UAV flies to another's start (clear of every obstacle): the paths cross at random.
+    for (std::size_t k = 0; k < sc.uavs.size(); ++k)
+      sc.uavs[k].target = sc.uavs[(k + sc.uavs.size() / 2) % sc.uavs.size()].start.position;
+    sc.controller.repulsive.d_max = 60;  // obstacle skin 15 m against a UAV skin of 6 m
+    SimulatorOptions grids_only;
+    grids_only.candidate_lists = false;
+    Simulator<double> reference(sc, grids_only);
+    Simulator<double> listed(sc);
+    REQUIRE(listed.uses_candidate_lists());
+    require_identical_runs(reference, listed, 200);
+    CHECK(listed.candidate_list_builds() >= 3);
+  }
+  SECTION("the obstacle skin: obstacles at 30 m/s past UAVs that crawl") {
+    Scenario<double> sc = crowded(120, 80, 260, Algorithm::iapf_consensus, 16);
+    sc.dynamics.max_speed = 0.5;  // 0.025 m a step: the UAV rule would wait 120 steps
+    for (auto& t : sc.obstacles)
+      if (t.moving) t.speed = 30;
+    SimulatorOptions grids_only;
+    grids_only.candidate_lists = false;
+    Simulator<double> reference(sc, grids_only);
+    Simulator<double> listed(sc);
+    REQUIRE(listed.uses_candidate_lists());
+    require_identical_runs(reference, listed, 200);
+    CHECK(listed.candidate_list_builds() >= 10);
+  }
+}
+
+TEST_CASE("in float too, the grids, the candidate lists and the threads change no bit of a run",
+          "[simulator][broadphase][candidate_lists][threads][float]") {
+  for (Algorithm alg : {Algorithm::iapf_consensus, Algorithm::robust}) {
+    INFO("algorithm " << to_string(alg));
+    const Scenario<float> sc = crowded<float>(120, 80, 260, alg, 16);
+    Simulator<float> reference(sc, {1, false});
+    Simulator<float> listed(sc, {3, true});
+    REQUIRE(listed.uses_candidate_lists());
+    REQUIRE(listed.threads() == 3);
+    require_identical_runs(reference, listed, 200);
+    CHECK(listed.candidate_list_builds() >= 3);
+    CHECK(listed.candidate_list_builds() <= 100);
+    SimulatorOptions grids_only;
+    grids_only.threads = 2;
+    grids_only.candidate_lists = false;
+    Simulator<float> again(sc, {1, false});
+    Simulator<float> gridded(sc, grids_only);
+    REQUIRE(gridded.uses_broadphase());
+    REQUIRE_FALSE(gridded.uses_candidate_lists());
+    require_identical_runs(again, gridded, 200);
   }
 }
 

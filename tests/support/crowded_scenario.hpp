@@ -19,9 +19,10 @@ namespace iapf_test {
 using namespace iapf;
 
 /// The ring graph i +- 1, i +- 2 of n UAVs as a dense adjacency matrix (unit weights).
-inline MatrixX<double> ring_adjacency(std::size_t n) {
+template <class S = double>
+MatrixX<S> ring_adjacency(std::size_t n) {
   const auto ni = static_cast<Eigen::Index>(n);
-  MatrixX<double> a = MatrixX<double>::Zero(ni, ni);
+  MatrixX<S> a = MatrixX<S>::Zero(ni, ni);
   for (Eigen::Index i = 0; i < ni; ++i)
     for (Eigen::Index s : {1, 2}) {
       const Eigen::Index j = (i + s) % ni;
@@ -32,8 +33,9 @@ inline MatrixX<double> ring_adjacency(std::size_t n) {
 
 /// Gives the scenario a graph as the YAML loader converts graph.adjacency (and a matrix
 /// graph.expected_distance): the matrix checked, then every a_ij > 0 as a directed edge.
-inline void set_adjacency(Scenario<double>& sc, const MatrixX<double>& a, bool undirected,
-                          const MatrixX<double>* d = nullptr) {
+template <class S>
+void set_adjacency(Scenario<S>& sc, const MatrixX<S>& a, bool undirected,
+                   const MatrixX<S>* d = nullptr) {
   REQUIRE(validate_adjacency(a, undirected).empty());
   sc.edges = edges_from_adjacency(a, d);
   sc.undirected = false;
@@ -41,12 +43,15 @@ inline void set_adjacency(Scenario<double>& sc, const MatrixX<double>& a, bool u
 
 /// A crowded world: n UAVs and m obstacles in a cube of side `side`, so that most UAVs sense
 /// others and many fly through obstacle fields; a ring graph i +- 1, i +- 2 (ring_adjacency(),
-/// undirected); one obstacle in four moving. Seeded: the same scenario on every run.
-inline Scenario<double> crowded(std::size_t n, std::size_t m, double side, Algorithm algorithm,
-                                unsigned seed) {
+/// undirected); one obstacle in four moving. Seeded: the same scenario on every run. In float
+/// the same draws, rounded (the acceptance tests then run in float, so the worlds may differ).
+template <class S = double>
+Scenario<S> crowded(std::size_t n, std::size_t m, double side, Algorithm algorithm,
+                    unsigned seed) {
   std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> u(0, side);
-  Scenario<double> sc;
+  std::uniform_real_distribution<double> draw(0, side);
+  const auto u = [&] { return static_cast<S>(draw(g)); };
+  Scenario<S> sc;
   sc.controller.algorithm = algorithm;
   sc.controller.repulsive.d_min = 2;
   sc.controller.repulsive.d_max = 20;
@@ -64,23 +69,23 @@ inline Scenario<double> crowded(std::size_t n, std::size_t m, double side, Algor
   sc.safety_distance = 4;  // some pairs come closer: collision episodes get exercised
   sc.stop.when_all_arrived = false;
   for (std::size_t o = 0; o < m; ++o) {
-    ObstacleTrack<double> t;
+    ObstacleTrack<S> t;
     t.body.shape = static_cast<ObstacleShape>(o % 3);
-    t.body.radius = 4 + 4 * static_cast<double>(o % 4);
-    t.body.height = side / 2;
-    t.body.position = {u(g), u(g), t.body.shape == ObstacleShape::sphere ? u(g) : 0.0};
+    t.body.radius = S(4) + S(4) * static_cast<S>(o % 4);
+    t.body.height = static_cast<S>(side / 2);
+    t.body.position = {u(), u(), t.body.shape == ObstacleShape::sphere ? u() : S(0)};
     if (o % 4 == 0) {
       t.moving = true;
-      t.end = t.body.position + Vec3<double>(60, -40, 10);
+      t.end = t.body.position + Vec3<S>(60, -40, 10);
       t.speed = 6;
     }
     sc.obstacles.push_back(t);
   }
   while (sc.uavs.size() < n) {
-    UavSpec<double> s;
-    s.start.position = {u(g), u(g), 5 + u(g)};
+    UavSpec<S> s;
+    s.start.position = {u(), u(), S(5) + u()};
     s.start.velocity = {1, 0.5, 0};
-    s.target = s.start.position + Vec3<double>(-150, 80, 0);
+    s.target = s.start.position + Vec3<S>(-150, 80, 0);
     bool ok = true;
     for (const auto& other : sc.uavs)
       ok = ok && (other.start.position - s.start.position).norm() >= 2 * sc.safety_distance;
@@ -91,7 +96,7 @@ inline Scenario<double> crowded(std::size_t n, std::size_t m, double side, Algor
     s.formation_offset = s.start.position;
     sc.uavs.push_back(s);
   }
-  set_adjacency(sc, ring_adjacency(n), true);
+  set_adjacency(sc, ring_adjacency<S>(n), true);
   return sc;
 }
 
