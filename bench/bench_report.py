@@ -4,6 +4,11 @@
   bench_report.py gbench FILE.json        markdown tables: median and worst (max) CPU time
   bench_report.py process RUNS -- CMD...  runs CMD RUNS times (after one warm-up run): median and
                                           worst wall time, median child CPU time (user + sys)
+  bench_report.py pair ROUNDS EXE_A EXE_B -- ARGS...
+                                          EXE_A ARGS and EXE_B ARGS (e.g. two builds of iapf_sim)
+                                          in alternation, ROUNDS rounds of 7 runs each: the
+                                          medians and the per-round ratio B / A (median, range),
+                                          so that the VM's changing speed cancels out
 """
 import json
 import os
@@ -189,11 +194,39 @@ def process(n, cmd):
     print()
 
 
+def wall_ms(cmd):
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return (time.perf_counter() - t0) * 1e3
+
+
+def pair(rounds, exe_a, exe_b, args):
+    for exe in (exe_a, exe_b):  # warm-up: page cache, binaries
+        wall_ms([exe] + args)
+    a, b, ratio = [], [], []
+    for _ in range(rounds):
+        ma = statistics.median(wall_ms([exe_a] + args) for _ in range(7))
+        mb = statistics.median(wall_ms([exe_b] + args) for _ in range(7))
+        a.append(ma)
+        b.append(mb)
+        ratio.append(mb / ma)
+    print(f"### Paired: {' '.join(args)}\n")
+    print(f"{rounds} rounds of 7 runs each, alternating; load average {os.getloadavg()[0]:.2f}\n")
+    print("| | A | B | B / A per round: median [min-max] |")
+    print("|---|---|---|---|")
+    print(f"| wall [ms], median of the rounds' medians | {statistics.median(a):.2f} | "
+          f"{statistics.median(b):.2f} | {statistics.median(ratio):.3f} "
+          f"[{min(ratio):.3f}-{max(ratio):.3f}] |")
+    print(f"\nA = {exe_a}, B = {exe_b}\n")
+
+
 def main(argv):
     if len(argv) >= 2 and argv[0] == "gbench":
         gbench(argv[1])
     elif len(argv) >= 4 and argv[0] == "process" and argv[2] == "--":
         process(int(argv[1]), argv[3:])
+    elif len(argv) >= 5 and argv[0] == "pair" and argv[4] == "--":
+        pair(int(argv[1]), argv[2], argv[3], argv[5:])
     else:
         sys.exit(__doc__)
 
