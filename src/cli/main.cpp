@@ -65,8 +65,8 @@ Options:
                          --set controller.scales.length_unit=10 or --set uavs[0].position=[0,0,10]
                          (repeatable; applied before the options above)
   --threads N            threads stepping the UAVs, N >= 0; 0 = all hardware threads
-                         (default 0). Never changes any output: results are bit-identical
-                         whatever N
+                         (default 0); a scene of at most 64 UAVs and 768 obstacles runs on
+                         one. Never changes any output: results are bit-identical whatever N
   --pairs MODE           rows of pairs.csv at every recorded time: all (every UAV pair),
                          linked (only graph edges, a_ab > 0 or a_ba > 0), none (header only)
                          or auto (default: all with at most 16 UAVs, else linked)
