@@ -437,10 +437,11 @@ class Controller {
         } else {
           // Not a communication neighbour: only the repulsive branch, with its own weight and
           // reference distance (there is no expected distance to attract to).
-          const S d_ref = unlinked_distance_;
-          const S d = (xs - xj).norm();
-          if (d >= d_ref && d >= inter_uav_.d_min) continue;
-          uav.add(inter_uav_force(xs, xj, params_.unlinked_weight, d_ref, inter_uav_, sc));
+          // d >= d_ref and d >= d_umin (nothing to add), decided on d^2 without the square root:
+          // d = sqrt(d^2) is monotonic in d^2, so the exact threshold gives the same answer.
+          if ((xs - xj).squaredNorm() >= unlinked_silent_squared_) continue;
+          uav.add(inter_uav_force(xs, xj, params_.unlinked_weight, unlinked_distance_, inter_uav_,
+                                  sc));
         }
       }
       if (pairs.size > 0) inter_uav_forces(pairs, inter_uav_, sc, uav);
@@ -739,6 +740,8 @@ class Controller {
     classic_ = params_.classic;
     classic_.influence_distance /= l;
     unlinked_distance_ = params_.unlinked_distance * inv_length_unit_;
+    unlinked_silent_squared_ = detail::smallest_square_with_root_at_least(
+        std::max(unlinked_distance_, inter_uav_.d_min));
     // Links sorted by neighbour id (find_link() is a hint check, then a binary search), with
     // d_uij in the field's length unit.
     links_ = setup_.links;
@@ -842,6 +845,9 @@ class Controller {
   S inv_length_unit_ = S(1);
   S inv_velocity_unit_ = S(1);
   S unlinked_distance_ = S(10);  ///< unlinked_distance / length_unit
+  /// The smallest x with sqrt(x) >= max(unlinked_distance_, inter_uav_.d_min): an unlinked UAV at
+  /// squared distance >= it adds nothing (Eq. 22's repulsive branch is zero beyond both).
+  S unlinked_silent_squared_ = S(100);
   /// setup_.links sorted by neighbour id, expected_distance / length_unit
   std::vector<Link<S>> links_;
 };

@@ -74,6 +74,20 @@ inline S finite_probe(const Vec3<S>& v) noexcept {
   return (v.x() - v.x()) + (v.y() - v.y()) + (v.z() - v.z());
 }
 
+/// The smallest x >= 0 with std::sqrt(x) >= t (+infinity for t = +infinity, NaN for a NaN t, 0
+/// for t <= 0): then sqrt(x) >= t exactly when x >= it, since a correctly rounded square root
+/// is monotonic. Lets a distance test skip the square root and keep its exact answer.
+template <class S>
+inline S smallest_square_with_root_at_least(S t) noexcept {
+  if (std::isnan(t)) return t;
+  if (!(t > S(0))) return S(0);
+  const S inf = std::numeric_limits<S>::infinity();
+  S x = t * t;  // within an ulp or two of the answer (or +infinity when t * t overflows)
+  while (x > S(0) && std::sqrt(std::nextafter(x, S(0))) >= t) x = std::nextafter(x, S(0));
+  while (x < inf && !(std::sqrt(x) >= t)) x = std::nextafter(x, inf);
+  return x;
+}
+
 /// v / |v|, or zero when |v| is below tiny_length (coincident points have no direction).
 template <class S>
 inline Vec3<S> unit_or_zero(const Vec3<S>& v, S norm) noexcept {
