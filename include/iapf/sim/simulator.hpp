@@ -179,10 +179,10 @@ class Simulator {
     // small run like the diamond 0.3-0.4 ms of its ~6.5 ms.
     uav_chunks_ = (n + kUavChunk - 1) / kUavChunk;
     obstacle_chunks_ = (m + kObstacleChunk - 1) / kObstacleChunk;
-    const unsigned threads =
+    const unsigned wanted =
         options_.threads != 0 ? options_.threads : std::thread::hardware_concurrency();
-    parallel_ = threads > 1 && (uav_chunks_ >= 2 || obstacle_chunks_ >= 4);
-    pool_ = std::make_unique<ThreadPool>(parallel_ ? threads : 1u, options_.start_thread);
+    parallel_ = wanted > 1 && (uav_chunks_ >= 2 || obstacle_chunks_ >= 4);
+    pool_ = std::make_unique<ThreadPool>(parallel_ ? wanted : 1u, options_.start_thread);
     scratch_.resize(pool_->size());
     for (Scratch& w : scratch_) {
       w.inbox.reserve(max_links);
