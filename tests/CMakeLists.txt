@@ -40,10 +40,19 @@ endif()
 # --warn NoTests: a ctest case whose spec matches no TEST_CASE fails instead of passing silently.
 # That happens when a TEST_CASE name contains ';' (CMake's list separator: Catch2 2.x's discovery
 # splits the name in two, and neither half matches). Use ',' or ' - ' in names instead.
+# Each layer's test files are compiled in batches of 8 per translation unit (CMake's unity build):
+# every sim test file instantiated the whole Simulator for itself, and the core's parsed the same
+# headers. 124 -> 52 s of CPU for iapf_sim_tests, 56 -> 30 s for iapf_core_tests, the same 77 and
+# 101 test cases (docs/performance.md, "The test command's time"). Helpers in the files'
+# anonymous namespaces therefore need distinct names within a layer; -DIAPF_TEST_UNITY_BUILD=OFF
+# compiles each file alone.
+option(IAPF_TEST_UNITY_BUILD "Compile each layer's unit-test files in batches (unity build)" ON)
 foreach(_layer core sim)
   string(TOUPPER "${_layer}" _LAYER)
   add_executable(iapf_${_layer}_tests $<TARGET_OBJECTS:iapf_catch_main>
                  ${IAPF_${_LAYER}_TEST_SOURCES})
+  set_target_properties(iapf_${_layer}_tests PROPERTIES
+                        UNITY_BUILD ${IAPF_TEST_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
   target_include_directories(iapf_${_layer}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   iapf_configure_test_program(iapf_${_layer}_tests)
   target_compile_definitions(iapf_${_layer}_tests PRIVATE
