@@ -36,8 +36,10 @@ struct Box3 {
   /// Squared Euclidean distance from p to the box (0 inside). A lower bound of the distance from p
   /// to anything the box bounds. NaN for a NaN p (which is then culled by every query).
   S squared_distance(const Vec3<S>& p) const noexcept {
-    // Branch-free (max instructions): the comparisons of a broadphase query are unpredictable
-    // and mispredictions dominated (docs/performance.md). At most one of the two terms is non-zero.
+    // The max form: the comparisons of a broadphase query are unpredictable and mispredictions
+    // dominated the branchy form (docs/performance.md). GCC 12 -O3 (x86-64, SSE2) makes maxpd of
+    // the first two lanes in double and still branches on the third, and on all three in float.
+    // At most one of the two terms is non-zero.
     const Vec3<S> e = (lo - p).cwiseMax(S(0)) + (p - hi).cwiseMax(S(0));
     return e.squaredNorm();
   }
