@@ -87,6 +87,15 @@ target_link_libraries(iapf INTERFACE iapf_simulation)
 
 # ---------------------------------------------------------------------------------------------
 # Flags for the targets we build ourselves (tests, CLI, bench). Call on each such target.
+# Optimisation flags of one of our targets on top of the build type's (IAPF_TEST_OPT for the test
+# programs, IAPF_BENCH_OPT for the benchmarks); empty: none.
+function(iapf_override_opt target flags)
+  if(flags)
+    separate_arguments(_opt UNIX_COMMAND "${flags}")
+    target_compile_options(${target} PRIVATE ${_opt})
+  endif()
+endfunction()
+
 function(iapf_configure_own_target target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   if(MSVC)

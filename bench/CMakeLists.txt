@@ -10,10 +10,7 @@ set(IAPF_BENCH_OPT "" CACHE STRING
     "Optimisation flags of the benchmarks only, e.g. -O1 (empty: the build type's)")
 function(iapf_configure_bench target)
   iapf_configure_own_target(${target})
-  if(IAPF_BENCH_OPT)
-    separate_arguments(_opt UNIX_COMMAND "${IAPF_BENCH_OPT}")
-    target_compile_options(${target} PRIVATE ${_opt})
-  endif()
+  iapf_override_opt(${target} "${IAPF_BENCH_OPT}")
 endfunction()
 
 add_executable(iapf_bench

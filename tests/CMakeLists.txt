@@ -9,10 +9,7 @@ set(IAPF_TEST_OPT "" CACHE STRING
     "Optimisation flags of the unit-test programs only, e.g. -O1 (empty: the build type's)")
 function(iapf_configure_test_program target)
   iapf_configure_own_target(${target})
-  if(IAPF_TEST_OPT)
-    separate_arguments(_opt UNIX_COMMAND "${IAPF_TEST_OPT}")
-    target_compile_options(${target} PRIVATE ${_opt})
-  endif()
+  iapf_override_opt(${target} "${IAPF_TEST_OPT}")
 endfunction()
 
 # ---------------------------------------------------------------------------------------------

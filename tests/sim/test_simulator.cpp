@@ -72,6 +72,24 @@ void require_identical_runs(Simulator<S>& a, Simulator<S>& b, int steps) {
                   b.statistics().min_separation_seen().distance));
 }
 
+/// What a run with candidate lists did, for the checks of each world.
+struct ListRun {
+  std::size_t builds = 0, overflows = 0;
+};
+
+/// Flies `sc` with the candidate lists (the default) and with the grids alone, and requires the
+/// two runs to be the same bits at every step.
+ListRun require_lists_change_no_bit(const Scenario<double>& sc, int steps) {
+  SimulatorOptions grids_only;
+  grids_only.candidate_lists = false;
+  Simulator<double> reference(sc, grids_only);
+  Simulator<double> listed(sc);
+  REQUIRE(listed.uses_candidate_lists());
+  REQUIRE_FALSE(reference.uses_candidate_lists());
+  require_identical_runs(reference, listed, steps);
+  return {listed.candidate_list_builds(), listed.candidate_list_overflows()};
+}
+
 }  // namespace
 
 TEST_CASE("the broadphase changes no bit of a run: states, controls and metrics equal all-pairs",
@@ -109,19 +127,12 @@ TEST_CASE("candidate lists with a skin change no bit: built, reused, rebuilt as 
           "[simulator][broadphase][candidate_lists]") {
   for (Algorithm alg : {Algorithm::classic_apf, Algorithm::iapf_consensus, Algorithm::robust}) {
     INFO("algorithm " << to_string(alg));
-    const Scenario<double> sc = crowded(120, 80, 260, alg, 16);
-    SimulatorOptions grids_only;
-    grids_only.candidate_lists = false;
-    Simulator<double> reference(sc, grids_only);
-    Simulator<double> listed(sc);
-    REQUIRE(listed.uses_candidate_lists());
-    REQUIRE_FALSE(reference.uses_candidate_lists());
-    require_identical_runs(reference, listed, 200);
+    const ListRun run = require_lists_change_no_bit(crowded(120, 80, 260, alg, 16), 200);
     // Both paths of the lists ran: reuse (fewer builds than steps) and rebuilds as UAVs (10 m/s,
     // 0.5 m a step against a 6 m skin) and moving obstacles went their ways.
-    CHECK(listed.candidate_list_builds() >= 3);
-    CHECK(listed.candidate_list_builds() <= 100);
-    CHECK(listed.candidate_list_overflows() == 0);
+    CHECK(run.builds >= 3);
+    CHECK(run.builds <= 100);
+    CHECK(run.overflows == 0);
   }
 }
 
@@ -136,26 +147,14 @@ TEST_CASE("each of the candidate lists' expiry rules is needed: crossing UAVs, f
     for (std::size_t k = 0; k < sc.uavs.size(); ++k)
       sc.uavs[k].target = sc.uavs[(k + sc.uavs.size() / 2) % sc.uavs.size()].start.position;
     sc.controller.repulsive.d_max = 60;  // obstacle skin 15 m against a UAV skin of 6 m
-    SimulatorOptions grids_only;
-    grids_only.candidate_lists = false;
-    Simulator<double> reference(sc, grids_only);
-    Simulator<double> listed(sc);
-    REQUIRE(listed.uses_candidate_lists());
-    require_identical_runs(reference, listed, 200);
-    CHECK(listed.candidate_list_builds() >= 3);
+    CHECK(require_lists_change_no_bit(sc, 200).builds >= 3);
   }
   SECTION("the obstacle skin: obstacles at 30 m/s past UAVs that crawl") {
     Scenario<double> sc = crowded(120, 80, 260, Algorithm::iapf_consensus, 16);
     sc.dynamics.max_speed = 0.5;  // 0.025 m a step: the UAV rule would wait 120 steps
     for (auto& t : sc.obstacles)
       if (t.moving) t.speed = 30;
-    SimulatorOptions grids_only;
-    grids_only.candidate_lists = false;
-    Simulator<double> reference(sc, grids_only);
-    Simulator<double> listed(sc);
-    REQUIRE(listed.uses_candidate_lists());
-    require_identical_runs(reference, listed, 200);
-    CHECK(listed.candidate_list_builds() >= 10);
+    CHECK(require_lists_change_no_bit(sc, 200).builds >= 10);
   }
 }
 
