@@ -400,14 +400,10 @@ class Controller {
         rep.add(classic_repulsive_force(d, dir, classic_, sc));
         continue;
       }
-      const std::size_t i = batch.size++;
-      batch.distance[i] = sp.signed_distance * inv_l;
-      batch.normal[i] = sp.normal;
-      batch.centre[i] = o.geometric_centre() * inv_l;
       // v_o = ||v||, Obstacle::speed(); static obstacles (v = 0) skip the square root.
       const S v2 = o.velocity.squaredNorm();
-      batch.speed[i] = v2 > S(0) ? std::sqrt(v2) * inv_velocity_unit_ : S(0);
-      batch.gradient[i] = grad;
+      batch.push(sp.signed_distance * inv_l, sp.normal, grad, o.geometric_centre() * inv_l,
+                 v2 > S(0) ? std::sqrt(v2) * inv_velocity_unit_ : S(0));
       if (batch.full()) {
         repulsive_forces(tt, batch, repulsive_, sc, rep);
         batch.size = 0;
@@ -425,11 +421,8 @@ class Controller {
         const Link<S>* link = find_link(s.id, hint);
         const Vec3<S> xj = s.position * inv_l;
         if (link) {
-          const std::size_t i = pairs.size++;
-          pairs.diff[i] = xs - xj;
           // a_ij in Eq. 22, or 1 for A3 (ref. [27] has no communication weights).
-          pairs.weight[i] = is_ref27(alg) ? S(1) : link->weight;
-          pairs.expected_distance[i] = link->expected_distance;
+          pairs.push(xs - xj, is_ref27(alg) ? S(1) : link->weight, link->expected_distance);
           if (pairs.full()) {
             inter_uav_forces(pairs, inter_uav_, sc, uav);
             pairs.size = 0;
@@ -774,7 +767,12 @@ class Controller {
   /// order (the simulator's messages and sensed UAVs) hit it without searching.
   const Link<S>* find_link(int id, std::size_t& hint) const noexcept {
     const std::size_t n = links_.size();
-    if (hint < n && links_[hint].neighbour == id) return &links_[hint++];
+    // Ids queried in increasing order (the simulator's sensed sets and inboxes): the answer is at
+    // the hint, or id lies between the links before and at it and is not a neighbour at all.
+    if (hint <= n && (hint == 0 || links_[hint - 1].neighbour < id)) {
+      if (hint == n || links_[hint].neighbour > id) return nullptr;
+      if (links_[hint].neighbour == id) return &links_[hint++];
+    }
     std::size_t lo = 0, len = n;
     while (len > 0) {
       const std::size_t half = len / 2;

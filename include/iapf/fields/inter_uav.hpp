@@ -10,8 +10,10 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 
 #include "iapf/fields/field_result.hpp"
+#include "iapf/lanes.hpp"
 
 namespace iapf {
 
@@ -126,39 +128,148 @@ inline FieldForce<S> inter_uav_force(const Vec3<S>& xi, const Vec3<S>& xj, S wei
   return detail::inter_uav_in_range(diff, d, weight, expected_distance, gain, p, scales);
 }
 
-/// Up to N UAV pairs (i, j) for inter_uav_forces(): x_i - x_j, a_ij and d_uij in arrays without
-/// initialisers (a control step fills `size` entries on the stack).
+/// Up to N UAV pairs (i, j) for inter_uav_forces(): x_i - x_j (one array per coordinate, so that
+/// the lane kernel loads several pairs at once), a_ij and d_uij, in arrays without initialisers
+/// (a control step fills `size` entries on the stack).
 template <class S, std::size_t N>
 struct PairBatch {
   static constexpr std::size_t capacity = N;
   std::size_t size = 0;
-  Vec3<S> diff[N];         ///< x_i - x_j [length unit]
+  S diff[3][N];            ///< x_i - x_j [length unit], by coordinate
   S weight[N];             ///< a_ij of Eq. 21-22
   S expected_distance[N];  ///< d_uij [length unit]
 
   bool full() const noexcept { return size == N; }
+  /// Appends a pair (the caller checks full() first). The first pair of each group of
+  /// detail::lane_width<S> also fills the group's other lanes with a pair out of range
+  /// (x_i - x_j = (+infinity, 0, 0)), so the lane kernel reads only initialised values and adds
+  /// nothing for them.
+  void push(const Vec3<S>& xi_minus_xj, S a_ij, S d_uij) noexcept {
+    constexpr std::size_t W = detail::lane_width<S>;
+    static_assert(N % W == 0, "a batch holds whole groups of lanes");
+    const std::size_t i = size++;
+    if (W > 1 && i % W == 0) {
+      for (std::size_t j = i + 1; j < i + W; ++j) {
+        diff[0][j] = std::numeric_limits<S>::infinity();
+        diff[1][j] = diff[2][j] = S(0);
+        weight[j] = S(0);
+        expected_distance[j] = S(1);
+      }
+    }
+    for (int c = 0; c < 3; ++c) diff[c][i] = xi_minus_xj[c];
+    weight[i] = a_ij;
+    expected_distance[i] = d_uij;
+  }
+  Vec3<S> diff_at(std::size_t i) const noexcept { return {diff[0][i], diff[1][i], diff[2][i]}; }
 };
 
-/// Eq. (21)-(24) for every pair of a batch, added to `sum`: the same values as
-/// inter_uav_force(x_i, x_j, a_ij, d_uij, p, scales) for each pair, evaluated stage by stage
-/// (distances, gains, forces) so that the pairs' dependency chains (sqrt, exp, divisions) overlap.
+namespace detail {
+
+/// inter_uav_forces() one pair after the other, stage by stage (distances, gains, forces) so that
+/// the pairs' dependency chains (sqrt, exp, divisions) overlap. The path where S has no SIMD lanes
+/// (lanes_available), and the reference the lane kernel is tested against.
 template <class S, std::size_t N>
-inline void inter_uav_forces(const PairBatch<S, N>& b, const InterUavParams<S>& p,
-                             const FieldScales<S>& scales, ForceSum<S>& sum) noexcept {
+inline void inter_uav_forces_scalar(const PairBatch<S, N>& b, const InterUavParams<S>& p,
+                                    const FieldScales<S>& scales, ForceSum<S>& sum) noexcept {
   S d[N], gain[N];
   const std::size_t n = b.size;
-  for (std::size_t i = 0; i < n; ++i) d[i] = b.diff[i].norm();
+  for (std::size_t i = 0; i < n; ++i) d[i] = b.diff_at(i).norm();
   for (std::size_t i = 0; i < n; ++i)  // Eq. 23-24
-    gain[i] = detail::inter_uav_gain(d[i], b.expected_distance[i], scales.exponent_cap);
+    gain[i] = inter_uav_gain(d[i], b.expected_distance[i], scales.exponent_cap);
   for (std::size_t i = 0; i < n; ++i) {  // Eq. 22
     if (!(d[i] <= p.d_max)) continue;
     if (d[i] < p.d_min) {
-      if (p.inner_region == InnerRegion::barrier) sum.add(detail::barrier(b.diff[i]));
+      if (p.inner_region == InnerRegion::barrier) sum.add(barrier(b.diff_at(i)));
       continue;
     }
-    sum.add(detail::inter_uav_in_range(b.diff[i], d[i], b.weight[i], b.expected_distance[i],
-                                       gain[i], p, scales));
+    sum.add(inter_uav_in_range(b.diff_at(i), d[i], b.weight[i], b.expected_distance[i], gain[i],
+                               p, scales));
   }
+}
+
+/// Eq. (21)-(24) for the pairs of a batch, lane_width<S> at a time, added to `sum`: the
+/// operations of inter_uav_forces_scalar() on lanes, stage by stage over the groups of lanes (the
+/// groups' sqrt, exp and division chains overlap), each lane's force added to its own partial
+/// sum. The rare lanes (a barrier below d_umin; a force above the cap or not finite) are finished
+/// one by one in scalar code.
+template <class S, std::size_t N>
+inline void inter_uav_forces_lanes(const PairBatch<S, N>& b, const InterUavParams<S>& p,
+                                   const FieldScales<S>& scales, ForceSum<S>& sum) noexcept {
+  using L = Lanes<S>;
+  using Mask = typename L::Mask;
+  constexpr std::size_t W = L::size;
+  const std::size_t groups = (b.size + W - 1) / W;  // the last one padded by push()
+  const L zero = L::broadcast(S(0)), one = L::broadcast(S(1));
+  L d[N / W], gain[N / W];
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t k = g * W;
+    const L ex = L::load(b.diff[0] + k), ey = L::load(b.diff[1] + k), ez = L::load(b.diff[2] + k);
+    d[g] = sqrt(ex * ex + ey * ey + ez * ez);
+  }
+  // Eq. 23-24 (inter_uav_gain()): alpha = 1 + e^rho above d_uij, beta = 1 + e^-rho otherwise.
+  for (std::size_t g = 0; g < groups; ++g) {
+    const L d_u = L::load(b.expected_distance + g * W);
+    const L rho = abs(d[g] - d_u);
+    gain[g] = one + capped_exp(select(d[g] > d_u, rho, -rho), scales.exponent_cap);
+  }
+  // Eq. 22 in [d_umin, d_umax] (inter_uav_in_range()).
+  const L d_min = L::broadcast(p.d_min), d_max = L::broadcast(p.d_max);
+  const L tiny = L::broadcast(tiny_length<S>());
+  const L limit2 = L::broadcast(scales.force_limit * scales.force_limit);
+  const L inf = L::broadcast(std::numeric_limits<S>::infinity());
+  const Mask literal = Mask::all(p.attraction == InterUavAttraction::literal);
+  const Mask barrier_region = Mask::all(p.inner_region == InnerRegion::barrier);
+  L total[3] = {zero, zero, zero};
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t k = g * W;
+    const L e[3] = {L::load(b.diff[0] + k), L::load(b.diff[1] + k), L::load(b.diff[2] + k)};
+    const L a = L::load(b.weight + k), d_u = L::load(b.expected_distance + k);
+    const L dg = d[g];
+    const Mask has_direction = dg > tiny;
+    const L inv_d = one / dg;
+    const L wg = a * gain[g];
+    // Above d_uij: -a alpha (literal) or -a alpha (d - d_uij) / d (deviation, with a direction).
+    const L attract = select(literal, -wg, select(has_direction, -wg * (dg - d_u) / dg, zero));
+    // Below d_uij, with a direction: a beta / d^2 (1/d - 1/d_uij) / d.
+    const L repel = select(has_direction & (dg < d_u),
+                           wg * inv_d * inv_d * (inv_d - one / d_u) * inv_d, zero);
+    const L scale = select(dg > d_u, attract, repel);
+    L f[3];
+    for (int c = 0; c < 3; ++c) f[c] = scale * e[c];
+    const L n2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+    const Mask in_range = (dg <= d_max) & ~(dg < d_min);
+    const Mask fast = in_range & (n2 <= limit2) & (n2 < inf);  // bounded()'s fast path
+    for (int c = 0; c < 3; ++c) total[c] = total[c] + select(fast, f[c], zero);
+    const Mask barrier_lanes = barrier_region & (dg < d_min);
+    if ((barrier_lanes | (in_range & ~fast)).any()) {
+      S fs[3][W];
+      for (int c = 0; c < 3; ++c) f[c].store(fs[c]);
+      for (std::size_t i = 0; i < W && k + i < b.size; ++i) {
+        if (barrier_lanes.lane(i)) {
+          sum.add(barrier(b.diff_at(k + i)));
+        } else if (in_range.lane(i) && !fast.lane(i)) {
+          sum.add(bounded(Vec3<S>(fs[0][i], fs[1][i], fs[2][i]), scales.force_limit));
+        }
+      }
+    }
+  }
+  sum.finite += Vec3<S>(total[0].sum(), total[1].sum(), total[2].sum());
+}
+
+}  // namespace detail
+
+/// Eq. (21)-(24) for every pair of a batch, added to `sum`: the values of
+/// inter_uav_force(x_i, x_j, a_ij, d_uij, p, scales) for each pair, up to rounding (the lanes' exp
+/// and the order of the sum). With SIMD lanes for S (lanes_available) several pairs per
+/// instruction, otherwise one after the other.
+template <class S, std::size_t N>
+inline void inter_uav_forces(const PairBatch<S, N>& b, const InterUavParams<S>& p,
+                             const FieldScales<S>& scales, ForceSum<S>& sum) noexcept {
+  // Fewer pairs than lanes: the scalar loop (a padded group measured slower than one pair alone).
+  if constexpr (detail::lanes_available<S>) {
+    if (b.size >= detail::lane_width<S>) return detail::inter_uav_forces_lanes(b, p, scales, sum);
+  }
+  detail::inter_uav_forces_scalar(b, p, scales, sum);
 }
 
 }  // namespace iapf

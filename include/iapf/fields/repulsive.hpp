@@ -13,8 +13,10 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 
 #include "iapf/fields/field_result.hpp"
+#include "iapf/lanes.hpp"
 
 namespace iapf {
 
@@ -219,45 +221,248 @@ inline FieldForce<S> repulsive_force(const RepulsiveTargetTerms<S>& t, const Obs
   return detail::repulsive_in_region(t, d, n_o, beta, scales);
 }
 
-/// Up to N obstacles as seen from the UAV, in arrays (what Eq. 16-20 need, as in ObstacleView),
-/// for repulsive_forces(). Plain arrays without initialisers: a control step fills `size` entries
-/// on the stack and pays nothing for the rest.
+/// Up to N obstacles as seen from the UAV, for repulsive_forces(): what Eq. 16-20 need (as in
+/// ObstacleView), one array per coordinate so that the lane kernel loads several obstacles at
+/// once. Plain arrays without initialisers: a control step fills `size` entries on the stack and
+/// pays nothing for the rest.
 template <class S, std::size_t N>
 struct ObstacleBatch {
   static constexpr std::size_t capacity = N;
   std::size_t size = 0;
-  S distance[N];        ///< signed ||x - x_op|| [length unit]
-  Vec3<S> normal[N];    ///< outward unit normal at x_op (the barrier direction)
-  Vec3<S> gradient[N];  ///< n_o = grad ||x - x_op|| at fixed x_op (Eq. 17)
-  Vec3<S> centre[N];    ///< geometric centre x_o of Eq. 20 [length unit]
-  S speed[N];           ///< v_o of Eq. 18 [velocity unit]
+  S distance[N];     ///< signed ||x - x_op|| [length unit]
+  S normal[3][N];    ///< outward unit normal at x_op (the barrier direction), by coordinate
+  S gradient[3][N];  ///< n_o = grad ||x - x_op|| at fixed x_op (Eq. 17), by coordinate
+  S centre[3][N];    ///< geometric centre x_o of Eq. 20 [length unit], by coordinate
+  S speed[N];        ///< v_o of Eq. 18 [velocity unit]
 
   bool full() const noexcept { return size == N; }
+  /// Appends an obstacle (the caller checks full() first). The first obstacle of each group of
+  /// detail::lane_width<S> also fills the group's other lanes with an obstacle out of range
+  /// (d = +infinity), so the lane kernel reads only initialised values and adds nothing for them.
+  void push(S d, const Vec3<S>& outward_normal, const Vec3<S>& n_o, const Vec3<S>& x_o,
+            S v_o) noexcept {
+    constexpr std::size_t W = detail::lane_width<S>;
+    static_assert(N % W == 0, "a batch holds whole groups of lanes");
+    const std::size_t i = size++;
+    if (W > 1 && i % W == 0) {
+      for (std::size_t j = i + 1; j < i + W; ++j) {
+        distance[j] = std::numeric_limits<S>::infinity();
+        speed[j] = S(0);
+        for (int c = 0; c < 3; ++c) normal[c][j] = gradient[c][j] = centre[c][j] = S(0);
+      }
+    }
+    distance[i] = d;
+    speed[i] = v_o;
+    for (int c = 0; c < 3; ++c) {
+      normal[c][i] = outward_normal[c];
+      gradient[c][i] = n_o[c];
+      centre[c][i] = x_o[c];
+    }
+  }
+  Vec3<S> normal_at(std::size_t i) const noexcept {
+    return {normal[0][i], normal[1][i], normal[2][i]};
+  }
+  Vec3<S> gradient_at(std::size_t i) const noexcept {
+    return {gradient[0][i], gradient[1][i], gradient[2][i]};
+  }
+  Vec3<S> centre_at(std::size_t i) const noexcept {
+    return {centre[0][i], centre[1][i], centre[2][i]};
+  }
 };
 
-/// Eq. (17)-(20) for every obstacle of a batch, added to `sum`: the same values as
-/// repulsive_force(t, view_i, n_o_i, p, scales) for each i, evaluated stage by stage (all planning
-/// angles, then all gains, then all forces). The obstacles are independent; short stages let the
-/// processor overlap their long dependency chains (sqrt, atan2, exp, divisions) instead of running
-/// one obstacle after the other.
+namespace detail {
+
+/// repulsive_forces() one obstacle after the other, stage by stage (all planning angles, then all
+/// gains, then all forces): the obstacles are independent, and short stages let the processor
+/// overlap their long dependency chains (sqrt, atan2, exp, divisions). The path where S has no
+/// SIMD lanes (lanes_available), and the reference the lane kernel is tested against.
 template <class S, std::size_t N>
-inline void repulsive_forces(const RepulsiveTargetTerms<S>& t, const ObstacleBatch<S, N>& b,
-                             const RepulsiveParams<S>& p, const FieldScales<S>& scales,
-                             ForceSum<S>& sum) noexcept {
+inline void repulsive_forces_scalar(const RepulsiveTargetTerms<S>& t, const ObstacleBatch<S, N>& b,
+                                    const RepulsiveParams<S>& p, const FieldScales<S>& scales,
+                                    ForceSum<S>& sum) noexcept {
   S beta[N];
   const std::size_t n = b.size;
-  for (std::size_t i = 0; i < n; ++i) beta[i] = planning_angle(t, b.centre[i]);  // Eq. 20
-  for (std::size_t i = 0; i < n; ++i)                                            // Eq. 18-19
+  for (std::size_t i = 0; i < n; ++i) beta[i] = planning_angle(t, b.centre_at(i));  // Eq. 20
+  for (std::size_t i = 0; i < n; ++i)                                               // Eq. 18-19
     beta[i] = repulsive_gain(beta[i], b.speed[i], b.distance[i], p, scales.exponent_cap);
   for (std::size_t i = 0; i < n; ++i) {  // Eq. 17
     const S d = b.distance[i];
     if (!(d <= p.d_max)) continue;
     if (d <= p.d_min) {
-      sum.add(detail::barrier(b.normal[i]));
+      sum.add(detail::barrier(b.normal_at(i)));
       continue;
     }
-    sum.add(detail::repulsive_in_region(t, d, b.gradient[i], beta[i], scales));
+    sum.add(detail::repulsive_in_region(t, d, b.gradient_at(i), beta[i], scales));
   }
+}
+
+/// atan_core() on lanes: the same operations, in S.
+template <class S>
+inline Lanes<S> atan_core(Lanes<S> z) noexcept {
+  using L = Lanes<S>;
+  const auto c = [](double v) { return L::broadcast(static_cast<S>(v)); };
+  const L w = z * z;
+  const L num = (((c(-8.750608600031904122785e-1) * w - c(1.615753718733365076637e1)) * w -
+                  c(7.500855792314704667340e1)) *
+                     w -
+                 c(1.228866684490136173410e2)) *
+                    w -
+                c(6.485021904942025371773e1);
+  const L den = ((((w + c(2.485846490142306297962e1)) * w + c(1.650270098316988542046e2)) * w +
+                  c(4.328810604912902668951e2)) *
+                     w +
+                 c(4.853903996359136964868e2)) *
+                    w +
+                c(1.945506571482613964425e2);
+  return z + z * (w * num / den);
+}
+
+/// A constant split into S's nearest value and the rest, for the two-part sums of atan2_upper.
+struct SplitConstant {
+  double hi, lo;  // hi + lo: the constant to ~2^-106
+  template <class S>
+  S high() const noexcept {
+    return static_cast<S>(hi);
+  }
+  template <class S>
+  S low() const noexcept {
+    return static_cast<S>((hi - static_cast<double>(static_cast<S>(hi))) + lo);
+  }
+};
+
+/// atan2_upper() on lanes (y >= 0): for double the same operations as the scalar function, with
+/// its selections as lane selects, so a lane equals it (up to fused multiply-adds the compiler
+/// may contract); for float evaluated in float (the scalar function rounds a double result), within
+/// a few float ulp (tested). Lanes outside its domain (y = x = 0, infinite, NaN) take std::atan2.
+template <class S>
+inline Lanes<S> atan2_upper(Lanes<S> y, Lanes<S> x) noexcept {
+  using L = Lanes<S>;
+  constexpr SplitConstant pi{3.141592653589793116e+00, 1.224646799147353207e-16};
+  constexpr SplitConstant pio2{1.570796326794896558e+00, 6.123233995736766036e-17};
+  constexpr SplitConstant pio4{7.853981633974482790e-01, 3.061616997868383018e-17};
+  const L zero = L::broadcast(S(0)), one = L::broadcast(S(1));
+  const L ax = abs(x);
+  const L lo = min(ax, y), hi = max(ax, y);
+  const typename L::Mask reduce = lo > L::broadcast(S(0.66)) * hi;
+  const L z = select(reduce, lo - hi, lo) / select(reduce, hi + lo, hi);
+  const L core = atan_core(z);
+  const typename L::Mask swap = ax < y, negative = x < zero;
+  const L c_hi = select(swap, L::broadcast(pio2.high<S>()),
+                        select(negative, L::broadcast(pi.high<S>()), zero));
+  const L c_lo = select(swap, L::broadcast(pio2.low<S>()),
+                        select(negative, L::broadcast(pi.low<S>()), zero));
+  const L sign = select(swap, select(negative, one, -one), select(negative, -one, one));
+  const L base_hi = select(reduce, L::broadcast(pio4.high<S>()), zero);
+  const L base_lo = select(reduce, L::broadcast(pio4.low<S>()), zero);
+  L theta = (c_hi + sign * base_hi) + (c_lo + sign * (base_lo + core));
+  const typename L::Mask special =
+      ~((hi > zero) & (hi <= L::broadcast(std::numeric_limits<S>::max())) & (y >= zero));
+  if (special.any()) {
+    S ys[L::size], xs[L::size], out[L::size];
+    y.store(ys);
+    x.store(xs);
+    theta.store(out);
+    for (std::size_t i = 0; i < L::size; ++i)
+      if (special.lane(i)) out[i] = std::atan2(ys[i], xs[i]);
+    theta = L::load(out);
+  }
+  return theta;
+}
+
+/// Eq. (17)-(20) for the obstacles of a batch, lane_width<S> at a time, added to `sum`: the
+/// operations of repulsive_forces_scalar() on lanes, stage by stage over the groups of lanes (as
+/// the scalar kernel goes stage by stage over the obstacles: the groups' sqrt, atan2, exp and
+/// division chains overlap), each lane's force added to its own partial sum. The rare lanes
+/// (inside d_omin: a barrier; a force above the cap or not finite) are finished one by one in
+/// scalar code.
+template <class S, std::size_t N>
+inline void repulsive_forces_lanes(const RepulsiveTargetTerms<S>& t, const ObstacleBatch<S, N>& b,
+                                   const RepulsiveParams<S>& p, const FieldScales<S>& scales,
+                                   ForceSum<S>& sum) noexcept {
+  using L = Lanes<S>;
+  using Mask = typename L::Mask;
+  constexpr std::size_t W = L::size;
+  const std::size_t groups = (b.size + W - 1) / W;  // the last one padded by push()
+  const L zero = L::broadcast(S(0)), one = L::broadcast(S(1));
+  const L d_min = L::broadcast(p.d_min), d_max = L::broadcast(p.d_max);
+  L stage[N / W];  // theta, then beta, of each group
+  {  // Eq. 20: theta = atan2(|a x b|, a . b), a = x_t - x, b = x_o - x (planning_angle()).
+    const L a[3] = {L::broadcast(t.to_target.x()), L::broadcast(t.to_target.y()),
+                    L::broadcast(t.to_target.z())};
+    const L x[3] = {L::broadcast(t.x.x()), L::broadcast(t.x.y()), L::broadcast(t.x.z())};
+    const L tiny2 = L::broadcast(tiny_length<S>() * tiny_length<S>());
+    const Mask at_target = Mask::all(t.at_target);
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t k = g * W;
+      const L bx = L::load(b.centre[0] + k) - x[0], by = L::load(b.centre[1] + k) - x[1],
+              bz = L::load(b.centre[2] + k) - x[2];
+      const L cx = a[1] * bz - a[2] * by, cy = a[2] * bx - a[0] * bz, cz = a[0] * by - a[1] * bx;
+      const L dot = a[0] * bx + a[1] * by + a[2] * bz;
+      const Mask degenerate = at_target | (bx * bx + by * by + bz * bz <= tiny2);
+      stage[g] = select(degenerate, zero, atan2_upper(sqrt(cx * cx + cy * cy + cz * cz), dot));
+    }
+  }
+  {  // Eq. 18-19 (repulsive_gain()).
+    const Mask use_speed = Mask::all(p.use_obstacle_speed);
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t k = g * W;
+      const L d = L::load(b.distance + k), v_o = L::load(b.speed + k), theta = stage[g];
+      const L rho = d - d_min;
+      const Mask moving = use_speed & (theta > zero) & (v_o > zero) & (d > d_min) & (d <= d_max);
+      stage[g] = one + theta * capped_exp(select(moving, v_o - rho, -rho), scales.exponent_cap);
+    }
+  }
+  // Eq. 17 in (d_omin, d_omax] (repulsive_in_region()).
+  const L pull[3] = {L::broadcast(t.target_pull.x()), L::broadcast(t.target_pull.y()),
+                     L::broadcast(t.target_pull.z())};
+  const L r_q = L::broadcast(t.r_q), inv_d_max = L::broadcast(t.inv_d_max);
+  const L limit2 = L::broadcast(scales.force_limit * scales.force_limit);
+  const L inf = L::broadcast(std::numeric_limits<S>::infinity());
+  L total[3] = {zero, zero, zero};
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t k = g * W;
+    const L d = L::load(b.distance + k);
+    const L inv_d = one / d;
+    const L kd = inv_d - inv_d_max;
+    const L bk = stage[g] * kd, a = r_q * inv_d * inv_d;
+    L f[3];
+    for (int c = 0; c < 3; ++c) f[c] = bk * (a * L::load(b.gradient[c] + k) - kd * pull[c]);
+    const L n2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+    const Mask in_region = (d > d_min) & (d <= d_max);
+    const Mask fast = in_region & (n2 <= limit2) & (n2 < inf);  // bounded()'s fast path
+    for (int c = 0; c < 3; ++c) total[c] = total[c] + select(fast, f[c], zero);
+    const Mask barrier_lanes = d <= d_min;
+    if ((barrier_lanes | (in_region & ~fast)).any()) {
+      S fs[3][W];
+      for (int c = 0; c < 3; ++c) f[c].store(fs[c]);
+      for (std::size_t i = 0; i < W && k + i < b.size; ++i) {
+        if (barrier_lanes.lane(i)) {
+          sum.add(detail::barrier(b.normal_at(k + i)));
+        } else if (in_region.lane(i) && !fast.lane(i)) {
+          sum.add(bounded(Vec3<S>(fs[0][i], fs[1][i], fs[2][i]), scales.force_limit));
+        }
+      }
+    }
+  }
+  sum.finite += Vec3<S>(total[0].sum(), total[1].sum(), total[2].sum());
+}
+
+}  // namespace detail
+
+/// Eq. (17)-(20) for every obstacle of a batch, added to `sum`: the values of
+/// repulsive_force(t, view_i, n_o_i, p, scales) for each i, up to rounding (the lanes' exp and
+/// the order of the sum). With SIMD lanes for S (lanes_available) several obstacles per
+/// instruction, otherwise one after the other.
+template <class S, std::size_t N>
+inline void repulsive_forces(const RepulsiveTargetTerms<S>& t, const ObstacleBatch<S, N>& b,
+                             const RepulsiveParams<S>& p, const FieldScales<S>& scales,
+                             ForceSum<S>& sum) noexcept {
+  // Fewer obstacles than lanes: the scalar loop (a padded group measured slower than one
+  // obstacle alone).
+  if constexpr (detail::lanes_available<S>) {
+    if (b.size >= detail::lane_width<S>) return detail::repulsive_forces_lanes(t, b, p, scales, sum);
+  }
+  detail::repulsive_forces_scalar(t, b, p, scales, sum);
 }
 
 /// The same, with n_o computed from x and x_op: grad ||x - x_op|| at fixed x_op is the surface
