@@ -31,11 +31,11 @@ extra=(${IAPF_CMAKE_ARGS:-})
 if [[ "$sanitize" == 1 ]]; then
   build_dir=build-asan
   # Debug = assertions on (Eigen's index and no-malloc checks), but at -O1 -g1: line tables are
-  # enough for ASan's stack traces and compile in half the time of -O2 -g.
-  # Each unit-test file compiled alone here (the Release build batches them, tests/CMakeLists.txt):
-  # a test file that compiles only thanks to another's includes fails in this build.
+  # enough for ASan's stack traces and compile in half the time of -O2 -g. The unit tests in
+  # unity batches, as in the Release build (tests/CMakeLists.txt): 322 s instead of 448 s for
+  # this build on 2 cores (docs/performance.md, "The test command's time").
   cfg=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=${IAPF_ASAN_FLAGS:--O1 -g1}"
-       -DIAPF_SANITIZE=ON -DIAPF_TEST_UNITY_BUILD=OFF)
+       -DIAPF_SANITIZE=ON)
   export ASAN_OPTIONS="${ASAN_OPTIONS:-strict_string_checks=1:detect_stack_use_after_return=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else

@@ -14,6 +14,7 @@
 #include "iapf/fields/inter_uav.hpp"
 #include "iapf/fields/repulsive.hpp"
 #include "iapf/inbox.hpp"
+#include "iapf/lanes.hpp"
 #include "iapf/num_diff.hpp"
 #include "iapf/obstacles.hpp"
 #include "iapf/types.hpp"
