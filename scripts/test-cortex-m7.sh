@@ -64,6 +64,13 @@ if [[ $stack_rc -eq 1 ]]; then
   echo "test-cortex-m7: the disassembly's frames disagree with -fstack-usage" >&2
   exit 1
 fi
+# Exit 2: an indirect call, recursion or dynamic stack adjustment is reachable from the step, so
+# the figure above is only a lower bound (docs/embedding.md claims none is reachable). Printing
+# it as a warning let assert()'s printf into the step's reach unnoticed (session 8).
+if [[ $stack_rc -ne 0 ]]; then
+  echo "test-cortex-m7: the step's worst-case stack is unbounded (exit $stack_rc, see WARNING)" >&2
+  exit 1
+fi
 
 echo "== run: qemu-system-arm -M mps2-an500 (semihosting)"
 run_rc=0

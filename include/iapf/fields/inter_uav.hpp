@@ -156,7 +156,8 @@ struct PairBatch {
         expected_distance[j] = S(1);
       }
     }
-    for (int c = 0; c < 3; ++c) diff[c][i] = xi_minus_xj[c];
+    // coeff(): no range assertion (operator[] would pull assert's printf into a firmware).
+    for (int c = 0; c < 3; ++c) diff[c][i] = xi_minus_xj.coeff(c);
     weight[i] = a_ij;
     expected_distance[i] = d_uij;
   }

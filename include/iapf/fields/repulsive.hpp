@@ -254,9 +254,10 @@ struct ObstacleBatch {
     distance[i] = d;
     speed[i] = v_o;
     for (int c = 0; c < 3; ++c) {
-      normal[c][i] = outward_normal[c];
-      gradient[c][i] = n_o[c];
-      centre[c][i] = x_o[c];
+      // coeff(): no range assertion (operator[] would pull assert's printf into a firmware).
+      normal[c][i] = outward_normal.coeff(c);
+      gradient[c][i] = n_o.coeff(c);
+      centre[c][i] = x_o.coeff(c);
     }
   }
   Vec3<S> normal_at(std::size_t i) const noexcept {
