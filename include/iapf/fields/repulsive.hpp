@@ -55,7 +55,7 @@ inline double atan_core(double z) noexcept {
 /// to atan(min/max) and Cephes' range reduction to |z| <= 0.66 (one division each), then
 /// atan_core(). Max deviation from std::atan2 (glibc 2.36) over a dense sweep of [0, pi], angles
 /// down to 1e-300 rad from 0, pi/2 and pi, and random (y, x) over 40 decades: 4.5e-16 rad, 2 ulp
-/// of the result (tests/test_fields.cpp, "atan2_upper"). y = x = 0, infinite and NaN arguments go
+/// of the result (tests/fields/test_repulsive.cpp, "atan2_upper"). y = x = 0, infinite and NaN arguments go
 /// to std::atan2 itself.
 inline double atan2_upper(double y, double x) noexcept {
   constexpr double pi_hi = 3.141592653589793116e+00, pi_lo = 1.224646799147353207e-16;
