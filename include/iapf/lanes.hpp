@@ -1,6 +1,6 @@
-// Lane-parallel arithmetic for the batched field kernels (Eq. 17-20 over obstacles): a thin value
-// wrapper over Eigen's packet primitives, so that a kernel reads like its scalar form while it
-// evaluates one SIMD register's worth of obstacles per instruction (2 doubles or 4 floats with
+// Lane-parallel arithmetic for the batched field kernels (Eq. 17-20 over obstacles, Eq. 21-24 over
+// UAV pairs): a thin value wrapper over Eigen's packet primitives, so that a kernel reads like its
+// scalar form while it evaluates one SIMD register's worth of bodies per instruction (2 doubles or 4 floats with
 // SSE2 on x86-64 and NEON on aarch64, 4 / 8 with AVX). Eigen is the only dependency. Where Eigen
 // has no packets for S (a Cortex-M7, EIGEN_DONT_VECTORIZE, long double), lanes_available<S> is
 // false and the kernels keep their scalar loops.
@@ -64,14 +64,16 @@ struct Lanes {
     /// Whether lane i holds (for the rare lanes finished in scalar code).
     bool lane(std::size_t i) const noexcept {
       S bits[size];
-      Eigen::internal::pstoreu(bits, Eigen::internal::pand(m, Eigen::internal::pset1<Packet>(S(1))));
+      const Packet one = Eigen::internal::pset1<Packet>(S(1));
+      Eigen::internal::pstoreu(bits, Eigen::internal::pand(m, one));
       return bits[i] != S(0);
     }
   };
 
   static Lanes broadcast(S s) noexcept { return {Eigen::internal::pset1<Packet>(s)}; }
   /// The `size` consecutive values at p, read one by one and packed (pgather): a packet load of
-  /// values just stored one by one (a batch being filled) would stall on store forwarding.
+  /// values just stored one by one (a batch being filled) stalls on store forwarding; with
+  /// ploadu the control step measured 4-6 % slower (paired, session 8).
   static Lanes load(const S* p) noexcept { return {Eigen::internal::pgather<S, Packet>(p, 1)}; }
   void store(S* p) const noexcept { Eigen::internal::pstoreu(p, v); }
   /// The sum of the lanes.

@@ -112,7 +112,9 @@ namespace {
 template <class S>
 std::vector<std::pair<S, S>> atan2_arguments() {
   std::vector<std::pair<S, S>> out;
-  const auto add = [&](double y, double x) { out.emplace_back(static_cast<S>(y), static_cast<S>(x)); };
+  const auto add = [&](double y, double x) {
+    out.emplace_back(static_cast<S>(y), static_cast<S>(x));
+  };
   const int n = 400000;
   for (int i = 0; i <= n; ++i) {
     const double t = M_PI * i / n;
@@ -167,7 +169,8 @@ std::pair<S, S> worst_atan2_error(const std::vector<std::pair<S, S>>& args,
     const S ref = std::atan2(args[k].first, args[k].second);
     const S u = std::nextafter(std::abs(ref), std::numeric_limits<S>::infinity()) - std::abs(ref);
     worst_abs = std::max(worst_abs, std::abs(got[k] - ref));
-    worst_ulp = std::max(worst_ulp, ref == 0 ? (got[k] == 0 ? S(0) : S(1e30)) : std::abs(got[k] - ref) / u);
+    const S ulps = ref == 0 ? (got[k] == 0 ? S(0) : S(1e30)) : std::abs(got[k] - ref) / u;
+    worst_ulp = std::max(worst_ulp, ulps);
   }
   return {worst_abs, worst_ulp};
 }
@@ -431,8 +434,9 @@ TEMPLATE_TEST_CASE("the SIMD lane kernel of Eq. 21-24 equals the pair-by-pair ke
             // the norm gives d_uij): the literal law jumps there (-2 a (x_i - x_j) above, 0 at and
             // below), so d must not differ by an ulp between the kernels.
             const bool at_expected = i == 5 && round % 5 == 0;
-            pairs.push(at_expected ? Vec3<S>(de, S(0), S(0)) : Vec3<S>(r * random_direction<S>(rng)),
-                       w, de);
+            const Vec3<S> diff =
+                at_expected ? Vec3<S>(de, S(0), S(0)) : Vec3<S>(r * random_direction<S>(rng));
+            pairs.push(diff, w, de);
             barriers += inner == InnerRegion::barrier && r < p.d_min;
             ForceSum<S> one;
             PairBatch<S, 16> single;

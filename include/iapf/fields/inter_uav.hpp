@@ -268,7 +268,10 @@ inline void inter_uav_forces(const PairBatch<S, N>& b, const InterUavParams<S>& 
                              const FieldScales<S>& scales, ForceSum<S>& sum) noexcept {
   // Fewer pairs than lanes: the scalar loop (a padded group measured slower than one pair alone).
   if constexpr (detail::lanes_available<S>) {
-    if (b.size >= detail::lane_width<S>) return detail::inter_uav_forces_lanes(b, p, scales, sum);
+    if (b.size >= detail::lane_width<S>) {
+      detail::inter_uav_forces_lanes(b, p, scales, sum);
+      return;
+    }
   }
   detail::inter_uav_forces_scalar(b, p, scales, sum);
 }

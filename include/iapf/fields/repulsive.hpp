@@ -55,8 +55,8 @@ inline double atan_core(double z) noexcept {
 /// to atan(min/max) and Cephes' range reduction to |z| <= 0.66 (one division each), then
 /// atan_core(). Max deviation from std::atan2 (glibc 2.36) over a dense sweep of [0, pi], angles
 /// down to 1e-300 rad from 0, pi/2 and pi, and random (y, x) over 40 decades: 4.5e-16 rad, 2 ulp
-/// of the result (tests/fields/test_repulsive.cpp, "atan2_upper"). y = x = 0, infinite and NaN arguments go
-/// to std::atan2 itself.
+/// of the result (tests/fields/test_repulsive.cpp, "atan2_upper"). y = x = 0, infinite and NaN
+/// arguments go to std::atan2 itself.
 inline double atan2_upper(double y, double x) noexcept {
   constexpr double pi_hi = 3.141592653589793116e+00, pi_lo = 1.224646799147353207e-16;
   constexpr double pio2_hi = 1.570796326794896558e+00, pio2_lo = 6.123233995736766036e-17;
@@ -461,7 +461,10 @@ inline void repulsive_forces(const RepulsiveTargetTerms<S>& t, const ObstacleBat
   // Fewer obstacles than lanes: the scalar loop (a padded group measured slower than one
   // obstacle alone).
   if constexpr (detail::lanes_available<S>) {
-    if (b.size >= detail::lane_width<S>) return detail::repulsive_forces_lanes(t, b, p, scales, sum);
+    if (b.size >= detail::lane_width<S>) {
+      detail::repulsive_forces_lanes(t, b, p, scales, sum);
+      return;
+    }
   }
   detail::repulsive_forces_scalar(t, b, p, scales, sum);
 }
