@@ -59,7 +59,7 @@ struct Lanes {
     /// Whether any lane holds: one horizontal sum (0 or 1 per lane).
     bool any() const noexcept {
       const Packet one = Eigen::internal::pset1<Packet>(S(1));
-      return Eigen::internal::predux(Eigen::internal::pand(m, one)) > S(0);
+      return horizontal_sum(Eigen::internal::pand(m, one)) > S(0);
     }
     /// Whether lane i holds (for the rare lanes finished in scalar code).
     bool lane(std::size_t i) const noexcept {
@@ -77,7 +77,21 @@ struct Lanes {
   static Lanes load(const S* p) noexcept { return {Eigen::internal::pgather<S, Packet>(p, 1)}; }
   void store(S* p) const noexcept { Eigen::internal::pstoreu(p, v); }
   /// The sum of the lanes.
-  S sum() const noexcept { return Eigen::internal::predux(v); }
+  S sum() const noexcept { return horizontal_sum(v); }
+  /// Eigen's predux up to 4 lanes; wider registers (AVX-512) sum a stored copy, because GCC 12
+  /// warns (-Wuninitialized, a false positive fixed in GCC 13) inside the AVX-512 intrinsics that
+  /// Eigen's predux uses, and a user's -Werror build would fail on our header.
+  static S horizontal_sum(const Packet& p) noexcept {
+    if constexpr (size <= 4) {
+      return Eigen::internal::predux(p);
+    } else {
+      S lanes[size];
+      Eigen::internal::pstoreu(lanes, p);
+      S total = S(0);
+      for (const S x : lanes) total += x;
+      return total;
+    }
+  }
 
   friend Lanes operator+(Lanes a, Lanes b) noexcept { return {Eigen::internal::padd(a.v, b.v)}; }
   friend Lanes operator-(Lanes a, Lanes b) noexcept { return {Eigen::internal::psub(a.v, b.v)}; }
