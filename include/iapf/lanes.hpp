@@ -1,9 +1,10 @@
 // Lane-parallel arithmetic for the batched field kernels (Eq. 17-20 over obstacles, Eq. 21-24 over
 // UAV pairs): a thin value wrapper over Eigen's packet primitives, so that a kernel reads like its
-// scalar form while it evaluates one SIMD register's worth of bodies per instruction (2 doubles or 4 floats with
-// SSE2 on x86-64 and NEON on aarch64, 4 / 8 with AVX). Eigen is the only dependency. Where Eigen
-// has no packets for S (a Cortex-M7, EIGEN_DONT_VECTORIZE, long double), lanes_available<S> is
-// false and the kernels keep their scalar loops.
+// scalar form while it evaluates several bodies per instruction: 2 doubles or 4 floats with SSE2
+// (x86-64's baseline) and NEON (aarch64), 4 doubles with AVX; at most 4 lanes (Lanes::Packet).
+// Eigen is the only dependency. Where Eigen has no packets for S (a Cortex-M7,
+// EIGEN_DONT_VECTORIZE, long double), lanes_available<S> is false and the kernels keep their
+// scalar loops.
 //
 // Eigen's packet functions (Eigen/src/Core/GenericPacketMath.h) live in Eigen::internal; they are
 // the layer Eigen's own vectorised expressions are built on and have kept their names since 3.3.
@@ -24,7 +25,8 @@ template <class S>
 inline constexpr bool lanes_available =
     Eigen::internal::packet_traits<S>::Vectorizable &&
     Eigen::internal::packet_traits<S>::HasDiv && Eigen::internal::packet_traits<S>::HasSqrt &&
-    Eigen::internal::unpacket_traits<typename Eigen::internal::packet_traits<S>::type>::size > 1;
+    Eigen::internal::unpacket_traits<typename Eigen::internal::find_best_packet<S, 4>::type>::size >
+        1;
 
 template <class S>
 struct Lanes;
@@ -38,7 +40,11 @@ inline constexpr std::size_t lane_width = lanes_available<S> ? Lanes<S>::size : 
 /// contracts.
 template <class S>
 struct Lanes {
-  using Packet = typename Eigen::internal::packet_traits<S>::type;
+  /// The widest of Eigen's packets of S with at most 4 lanes (find_best_packet: AVX-512's 8
+  /// doubles or 16 floats halve to 4). Wider registers measured no faster for a step's few
+  /// bodies, and GCC 12 rejects the AVX-512 intrinsics under -Wall -Werror (a -Wuninitialized
+  /// false positive, fixed in GCC 13), which a user's -march=native build would hit here.
+  using Packet = typename Eigen::internal::find_best_packet<S, 4>::type;
   static constexpr std::size_t size =
       static_cast<std::size_t>(Eigen::internal::unpacket_traits<Packet>::size);
   Packet v;
@@ -59,7 +65,7 @@ struct Lanes {
     /// Whether any lane holds: one horizontal sum (0 or 1 per lane).
     bool any() const noexcept {
       const Packet one = Eigen::internal::pset1<Packet>(S(1));
-      return horizontal_sum(Eigen::internal::pand(m, one)) > S(0);
+      return Eigen::internal::predux(Eigen::internal::pand(m, one)) > S(0);
     }
     /// Whether lane i holds (for the rare lanes finished in scalar code).
     bool lane(std::size_t i) const noexcept {
@@ -77,21 +83,7 @@ struct Lanes {
   static Lanes load(const S* p) noexcept { return {Eigen::internal::pgather<S, Packet>(p, 1)}; }
   void store(S* p) const noexcept { Eigen::internal::pstoreu(p, v); }
   /// The sum of the lanes.
-  S sum() const noexcept { return horizontal_sum(v); }
-  /// Eigen's predux up to 4 lanes; wider registers (AVX-512) sum a stored copy, because GCC 12
-  /// warns (-Wuninitialized, a false positive fixed in GCC 13) inside the AVX-512 intrinsics that
-  /// Eigen's predux uses, and a user's -Werror build would fail on our header.
-  static S horizontal_sum(const Packet& p) noexcept {
-    if constexpr (size <= 4) {
-      return Eigen::internal::predux(p);
-    } else {
-      S lanes[size];
-      Eigen::internal::pstoreu(lanes, p);
-      S total = S(0);
-      for (const S x : lanes) total += x;
-      return total;
-    }
-  }
+  S sum() const noexcept { return Eigen::internal::predux(v); }
 
   friend Lanes operator+(Lanes a, Lanes b) noexcept { return {Eigen::internal::padd(a.v, b.v)}; }
   friend Lanes operator-(Lanes a, Lanes b) noexcept { return {Eigen::internal::psub(a.v, b.v)}; }
