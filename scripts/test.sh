@@ -34,8 +34,9 @@ if [[ "$sanitize" == 1 ]]; then
   # enough for ASan's stack traces and compile in half the time of -O2 -g. The unit tests in
   # unity batches, as in the Release build (tests/CMakeLists.txt): 322 s instead of 448 s for
   # this build on 2 cores (docs/performance.md, "The test command's time").
+  # (Explicit, so that a build-asan/ configured before session 8 with OFF follows too.)
   cfg=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=${IAPF_ASAN_FLAGS:--O1 -g1}"
-       -DIAPF_SANITIZE=ON)
+       -DIAPF_SANITIZE=ON -DIAPF_TEST_UNITY_BUILD=ON)
   export ASAN_OPTIONS="${ASAN_OPTIONS:-strict_string_checks=1:detect_stack_use_after_return=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else

@@ -344,8 +344,9 @@ TEMPLATE_TEST_CASE("the SIMD lane kernel of Eq. 17-20 equals the obstacle-by-obs
     RepulsiveParams<S> p;
     p.d_min = S(0.2);
     p.d_max = S(2);
-    // Relative to the largest term: the lanes' exp is within ~1 ulp of std::exp, and the sum
-    // runs in another order (partial sums per lane), so a few ulp of the terms' size.
+    // Relative to the largest term: the sum runs in another order (partial sums per lane), the
+    // compiler may contract multiply-adds differently, and float lanes evaluate the planning
+    // angle in float (3 ulp): a few ulp of the terms' size per term.
     const S tol = S(64) * std::numeric_limits<S>::epsilon();
     const S nan = std::numeric_limits<S>::quiet_NaN();
     int barriers = 0, capped = 0, degenerate = 0, at_target = 0;
@@ -405,7 +406,7 @@ TEMPLATE_TEST_CASE("the SIMD lane kernel of Eq. 21-24 equals the pair-by-pair ke
   using S = TestType;
   if constexpr (detail::lanes_available<S>) {
     std::mt19937 rng(37);
-    // As for the obstacles: a few ulp of the largest term (exp within ~1 ulp, another sum order).
+    // As for the obstacles: a few ulp of the largest term per term (another sum order).
     const S tol = S(64) * std::numeric_limits<S>::epsilon();
     int barriers = 0, capped = 0, coincident = 0;
     for (InterUavAttraction mode : {InterUavAttraction::literal, InterUavAttraction::deviation}) {

@@ -260,8 +260,8 @@ inline void inter_uav_forces_lanes(const PairBatch<S, N>& b, const InterUavParam
 }  // namespace detail
 
 /// Eq. (21)-(24) for every pair of a batch, added to `sum`: the values of
-/// inter_uav_force(x_i, x_j, a_ij, d_uij, p, scales) for each pair, up to rounding (the lanes' exp
-/// and the order of the sum). With SIMD lanes for S (lanes_available) several pairs per
+/// inter_uav_force(x_i, x_j, a_ij, d_uij, p, scales) for each pair, up to rounding (the order of
+/// the sum). With SIMD lanes for S (lanes_available) several pairs per
 /// instruction, otherwise one after the other.
 template <class S, std::size_t N>
 inline void inter_uav_forces(const PairBatch<S, N>& b, const InterUavParams<S>& p,

@@ -451,9 +451,9 @@ inline void repulsive_forces_lanes(const RepulsiveTargetTerms<S>& t, const Obsta
 }  // namespace detail
 
 /// Eq. (17)-(20) for every obstacle of a batch, added to `sum`: the values of
-/// repulsive_force(t, view_i, n_o_i, p, scales) for each i, up to rounding (the lanes' exp and
-/// the order of the sum). With SIMD lanes for S (lanes_available) several obstacles per
-/// instruction, otherwise one after the other.
+/// repulsive_force(t, view_i, n_o_i, p, scales) for each i, up to rounding (the order of the sum;
+/// in float the lanes' planning angle). With SIMD lanes for S (lanes_available) several obstacles
+/// per instruction, otherwise one after the other.
 template <class S, std::size_t N>
 inline void repulsive_forces(const RepulsiveTargetTerms<S>& t, const ObstacleBatch<S, N>& b,
                              const RepulsiveParams<S>& p, const FieldScales<S>& scales,
