@@ -12,6 +12,8 @@
 //    benchmark (iapf_swarm_bench, k = 4 nearest linked) measures ~27-33 sensed UAVs of which
 //    ~15-18 % linked at its default density; s = 16 is the density of bench_simulator.cpp's N = M
 //    world and issue 12's figure. The issue's target row is k = 4, s = 16, m = 8.
+//  * controller_step_sensed/A4/float/...: the same set-up rounded to float (a Cortex-M7's scalar;
+//    4 lanes per SSE2 or NEON register in the field kernels).
 //
 // Geometry (seeded): the UAV at (0, 0, 100) m flying (3, -3, 0) m/s towards (450, -450, 100) m;
 // linked neighbours 30-60 m away (inside d_umax = 100 m, outside d_umin = 5 m), each with
@@ -26,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iapf/controller.hpp>
+#include <type_traits>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -35,13 +38,51 @@ namespace {
 using iapf::Vec3;
 using S = double;
 
-struct StepInput {
-  std::vector<iapf::NeighbourMessage<S>> messages;
-  std::vector<iapf::SensedUav<S>> sensed;
-  std::vector<iapf::Obstacle<S>> obstacles;
-  iapf::UavSetup<S> setup;
-  iapf::AgentState<S> self;
+template <class T>
+struct StepInputOf {
+  std::vector<iapf::NeighbourMessage<T>> messages;
+  std::vector<iapf::SensedUav<T>> sensed;
+  std::vector<iapf::Obstacle<T>> obstacles;
+  iapf::UavSetup<T> setup;
+  iapf::AgentState<T> self;
 };
+using StepInput = StepInputOf<S>;
+
+/// The same input in float (what a Cortex-M7 or a float build computes with): every quantity
+/// rounded from the double set-up, so both benchmarks see the same geometry.
+StepInputOf<float> to_float(const StepInput& s) {
+  const auto f = [](const Vec3<S>& v) -> Vec3<float> { return v.cast<float>(); };
+  StepInputOf<float> out;
+  for (const auto& m : s.messages) {
+    iapf::NeighbourMessage<float> g;
+    g.sender = m.sender;
+    g.stamp = static_cast<float>(m.stamp);
+    g.state = {f(m.state.position), f(m.state.velocity)};
+    g.formation_offset = f(m.formation_offset);
+    g.expected_velocity = f(m.expected_velocity);
+    out.messages.push_back(g);
+  }
+  for (const auto& u : s.sensed)
+    out.sensed.push_back({u.id, f(u.position), f(u.velocity), u.velocity_known});
+  for (const auto& o : s.obstacles) {
+    iapf::Obstacle<float> g;
+    g.shape = o.shape;
+    g.position = f(o.position);
+    g.radius = static_cast<float>(o.radius);
+    g.height = static_cast<float>(o.height);
+    g.velocity = f(o.velocity);
+    out.obstacles.push_back(g);
+  }
+  out.setup.id = s.setup.id;
+  out.setup.target = f(s.setup.target);
+  out.setup.formation_offset = f(s.setup.formation_offset);
+  out.setup.expected_velocity = f(s.setup.expected_velocity);
+  for (const auto& l : s.setup.links)
+    out.setup.links.push_back(
+        {l.neighbour, static_cast<float>(l.weight), static_cast<float>(l.expected_distance)});
+  out.self = {f(s.self.position), f(s.self.velocity)};
+  return out;
+}
 
 StepInput make_input(int k, int m) {
   StepInput s;
@@ -102,20 +143,22 @@ StepInput make_input(int k, int m) {
 }
 
 /// The controller's input, viewing `s` (which must outlive it), at t = 0.
-iapf::ControlInput<S> control_input(const StepInput& s) {
-  iapf::ControlInput<S> in;
+template <class T>
+iapf::ControlInput<T> control_input(const StepInputOf<T>& s) {
+  iapf::ControlInput<T> in;
   in.time = 0;
   in.self = s.self;
-  in.messages = iapf::Span<const iapf::NeighbourMessage<S>>(s.messages.data(), s.messages.size());
-  in.sensed_uavs = iapf::Span<const iapf::SensedUav<S>>(s.sensed.data(), s.sensed.size());
-  in.obstacles = iapf::Span<const iapf::Obstacle<S>>(s.obstacles.data(), s.obstacles.size());
+  in.messages = iapf::Span<const iapf::NeighbourMessage<T>>(s.messages.data(), s.messages.size());
+  in.sensed_uavs = iapf::Span<const iapf::SensedUav<T>>(s.sensed.data(), s.sensed.size());
+  in.obstacles = iapf::Span<const iapf::Obstacle<T>>(s.obstacles.data(), s.obstacles.size());
   return in;
 }
 
 /// Whether every obstacle is in Eq. 18's repulsive branch: d_omin < d <= d_omax.
-bool in_repulsive_branch(const StepInput& s, const iapf::ControllerParams<S>& params) {
+template <class T>
+bool in_repulsive_branch(const StepInputOf<T>& s, const iapf::ControllerParams<T>& params) {
   for (const auto& o : s.obstacles) {
-    const S d = iapf::closest_surface_point(o, s.self.position).signed_distance;
+    const T d = iapf::closest_surface_point(o, s.self.position).signed_distance;
     if (!(d > params.repulsive.d_min && d <= params.repulsive.d_max)) return false;
   }
   return true;
@@ -192,7 +235,9 @@ StepInput make_sensed_input(int k, int s_count, int m) {
   return s;
 }
 
-void controller_step_sensed(benchmark::State& state) {
+/// controller_step_sensed in scalar T: the double set-up, or the same rounded to float.
+template <class T>
+void controller_step_sensed_of(benchmark::State& state) {
   const int k = static_cast<int>(state.range(0));
   const int s_count = static_cast<int>(state.range(1));
   const int m = static_cast<int>(state.range(2));
@@ -200,22 +245,27 @@ void controller_step_sensed(benchmark::State& state) {
     state.SkipWithError("set-up: s < k (the linked neighbours are among the sensed)");
     return;
   }
-  const iapf::ControllerParams<S> params = iapf_bench::diamond_params<S>();
-  const StepInput s = make_sensed_input(k, s_count, m);
-  const iapf::Controller<S> controller(params, s.setup);
+  const iapf::ControllerParams<T> params = iapf_bench::diamond_params<T>();
+  StepInputOf<T> s;
+  if constexpr (std::is_same_v<T, float>) {
+    s = to_float(make_sensed_input(k, s_count, m));
+  } else {
+    s = make_sensed_input(k, s_count, m);
+  }
+  const iapf::Controller<T> controller(params, s.setup);
   if (!in_repulsive_branch(s, params)) {
     state.SkipWithError("set-up: an obstacle is outside the repulsive branch");
     return;
   }
   for (const auto& u : s.sensed) {
-    const S d = (u.position - s.self.position).norm();
+    const T d = (u.position - s.self.position).norm();
     if (!(d > params.inter_uav.d_min && d <= params.inter_uav.d_max)) {
       state.SkipWithError("set-up: a sensed UAV is inside d_umin or beyond d_umax");
       return;
     }
   }
-  iapf::ControlInput<S> in = control_input(s);
-  const iapf::ControlOutput<S> check = controller.step(in);
+  iapf::ControlInput<T> in = control_input(s);
+  const iapf::ControlOutput<T> check = controller.step(in);
   if (check.barrier || check.repulsive.isZero() ||
       check.messages_used != static_cast<unsigned>(k) || check.messages_ignored != 0) {
     state.SkipWithError("set-up: barrier hit, no repulsion or messages not all used");
@@ -233,8 +283,13 @@ void controller_step_sensed(benchmark::State& state) {
 
 // k linked among s sensed; the target row is k = 4, s = 16, m = 8. s = 32: the swarm benchmark's
 // default density (one UAV per (50 m)^3: ~27-33 sensed).
-BENCHMARK(controller_step_sensed)
+BENCHMARK(controller_step_sensed_of<double>)
     ->Name("controller_step_sensed/A4/double")
+    ->ArgNames({"k", "s", "m"})
+    ->ArgsProduct({{2, 4, 8}, {16, 32}, {1, 8, 64}});
+// The same in float: the Cortex-M7's scalar, and 4 lanes per SSE2 / NEON register.
+BENCHMARK(controller_step_sensed_of<float>)
+    ->Name("controller_step_sensed/A4/float")
     ->ArgNames({"k", "s", "m"})
     ->ArgsProduct({{2, 4, 8}, {16, 32}, {1, 8, 64}});
 
