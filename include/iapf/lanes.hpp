@@ -101,16 +101,22 @@ struct Lanes {
   }
 };
 
+/// f applied to each lane in scalar code (a store, the calls, a load).
+template <class S, class F>
+inline Lanes<S> each_lane(Lanes<S> a, F&& f) noexcept {
+  S v[Lanes<S>::size];
+  a.store(v);
+  for (S& x : v) x = f(x);
+  return Lanes<S>::load(v);
+}
+
 /// Correctly rounded square root of each lane. For float, Eigen's packet sqrt on x86 is an
 /// approximation (reciprocal estimate and a Newton step) under EIGEN_FAST_MATH, its default:
 /// there each lane takes std::sqrt.
 template <class S>
 inline Lanes<S> sqrt(Lanes<S> a) noexcept {
   if constexpr (std::is_same_v<S, float>) {
-    S v[Lanes<S>::size];
-    a.store(v);
-    for (S& x : v) x = std::sqrt(x);
-    return Lanes<S>::load(v);
+    return each_lane(a, [](S x) { return std::sqrt(x); });
   } else {
     return {Eigen::internal::psqrt(a.v)};
   }
@@ -133,10 +139,7 @@ inline Lanes<S> max(Lanes<S> a, Lanes<S> b) noexcept {
 /// reconstruction lengthen the chain that the batches' few lanes cannot hide.)
 template <class S>
 inline Lanes<S> exp(Lanes<S> a) noexcept {
-  S v[Lanes<S>::size];
-  a.store(v);
-  for (S& x : v) x = std::exp(x);
-  return Lanes<S>::load(v);
+  return each_lane(a, [](S x) { return std::exp(x); });
 }
 /// mask ? a : b, lane by lane.
 template <class S>

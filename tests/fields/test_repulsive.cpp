@@ -335,6 +335,20 @@ TEMPLATE_TEST_CASE("batched repulsive and inter-UAV kernels equal the per-term k
   }
 }
 
+namespace {
+
+// A lane kernel's sum against its scalar loop's: the same barriers (unit pushes, added in the
+// same order), finite forces within `tolerance`.
+template <class S>
+void check_lanes_match_scalar(const ForceSum<S>& lanes, const ForceSum<S>& scalar, S tolerance) {
+  CHECK(lanes.any_barrier == scalar.any_barrier);
+  CHECK(lanes.finite.allFinite());
+  CHECK((lanes.finite - scalar.finite).norm() <= tolerance);
+  CHECK(lanes.barrier == scalar.barrier);
+}
+
+}  // namespace
+
 TEMPLATE_TEST_CASE("the SIMD lane kernel of Eq. 17-20 equals the obstacle-by-obstacle kernel, "
                    "rare lanes included",
                    "[fields]", float, double) {
@@ -387,10 +401,7 @@ TEMPLATE_TEST_CASE("the SIMD lane kernel of Eq. 17-20 equals the obstacle-by-obs
         largest = std::max(largest, one.finite.norm());
         capped += one.finite.norm() >= sc.force_limit * S(0.999);
       }
-      CHECK(lanes.any_barrier == scalar.any_barrier);
-      CHECK(lanes.finite.allFinite());
-      CHECK((lanes.finite - scalar.finite).norm() <= tol * m * largest);
-      CHECK(lanes.barrier == scalar.barrier);  // unit normals, added in the same order
+      check_lanes_match_scalar(lanes, scalar, tol * m * largest);
     }
     // The rare lanes were exercised.
     CHECK(barriers > 100);
@@ -449,10 +460,7 @@ TEMPLATE_TEST_CASE("the SIMD lane kernel of Eq. 21-24 equals the pair-by-pair ke
           ForceSum<S> scalar, lanes;
           detail::inter_uav_forces_scalar(pairs, p, sc, scalar);
           detail::inter_uav_forces_lanes(pairs, p, sc, lanes);
-          CHECK(lanes.any_barrier == scalar.any_barrier);
-          CHECK(lanes.finite.allFinite());
-          CHECK((lanes.finite - scalar.finite).norm() <= tol * m * largest);
-          CHECK(lanes.barrier == scalar.barrier);
+          check_lanes_match_scalar(lanes, scalar, tol * m * largest);
         }
       }
     }

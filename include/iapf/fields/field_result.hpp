@@ -2,6 +2,10 @@
 // potential is +infinity (Eq. 16-17 inside d_omin; optionally inside d_umin for UAV pairs).
 #pragma once
 
+#include <cstddef>
+#include <limits>
+
+#include "iapf/lanes.hpp"
 #include "iapf/types.hpp"
 
 namespace iapf {
@@ -75,6 +79,49 @@ inline FieldForce<S> barrier(const Vec3<S>& outward) noexcept {
   out.barrier = true;
   return out;
 }
+
+/// ForceSum for the lane kernels (repulsive_forces_lanes, inter_uav_forces_lanes): each lane's
+/// finite forces summed in its own lane, and the rare lanes (a barrier; a force that bounded()
+/// would cap or that is not finite) added to a ForceSum one by one, as the scalar loops add them.
+template <class S>
+struct LaneForceSum {
+  using L = Lanes<S>;
+  using Mask = typename L::Mask;
+  L total[3];
+  L limit2, inf;
+
+  explicit LaneForceSum(S force_limit) noexcept
+      : total{L::broadcast(S(0)), L::broadcast(S(0)), L::broadcast(S(0))},
+        limit2(L::broadcast(force_limit * force_limit)),
+        inf(L::broadcast(std::numeric_limits<S>::infinity())) {}
+
+  /// One group's forces f: the lanes in range whose |f| is within the cap go to the lane sums
+  /// (bounded()'s fast path), the others in range through bounded() into `sum`, the barrier lanes
+  /// as barrier(outward(i)). Only the first `count` lanes are bodies (the rest are padding).
+  template <class Outward>
+  void add(const L (&f)[3], Mask in_range, Mask barrier_lanes, std::size_t count, S force_limit,
+           ForceSum<S>& sum, Outward&& outward) noexcept {
+    const L zero = L::broadcast(S(0));
+    const L n2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+    const Mask fast = in_range & (n2 <= limit2) & (n2 < inf);
+    for (int c = 0; c < 3; ++c) total[c] = total[c] + select(fast, f[c], zero);
+    if (!(barrier_lanes | (in_range & ~fast)).any()) return;
+    S fs[3][L::size];
+    for (int c = 0; c < 3; ++c) f[c].store(fs[c]);
+    for (std::size_t i = 0; i < L::size && i < count; ++i) {
+      if (barrier_lanes.lane(i)) {
+        sum.add(barrier(outward(i)));
+      } else if (in_range.lane(i) && !fast.lane(i)) {
+        sum.add(bounded(Vec3<S>(fs[0][i], fs[1][i], fs[2][i]), force_limit));
+      }
+    }
+  }
+
+  /// Adds the lane sums to sum.finite.
+  void finish(ForceSum<S>& sum) const noexcept {
+    sum.finite += Vec3<S>(total[0].sum(), total[1].sum(), total[2].sum());
+  }
+};
 
 }  // namespace detail
 }  // namespace iapf

@@ -216,11 +216,9 @@ inline void inter_uav_forces_lanes(const PairBatch<S, N>& b, const InterUavParam
   // Eq. 22 in [d_umin, d_umax] (inter_uav_in_range()).
   const L d_min = L::broadcast(p.d_min), d_max = L::broadcast(p.d_max);
   const L tiny = L::broadcast(tiny_length<S>());
-  const L limit2 = L::broadcast(scales.force_limit * scales.force_limit);
-  const L inf = L::broadcast(std::numeric_limits<S>::infinity());
   const Mask literal = Mask::all(p.attraction == InterUavAttraction::literal);
   const Mask barrier_region = Mask::all(p.inner_region == InnerRegion::barrier);
-  L total[3] = {zero, zero, zero};
+  LaneForceSum<S> lane_sum(scales.force_limit);
   for (std::size_t g = 0; g < groups; ++g) {
     const std::size_t k = g * W;
     const L e[3] = {L::load(b.diff[0] + k), L::load(b.diff[1] + k), L::load(b.diff[2] + k)};
@@ -237,24 +235,10 @@ inline void inter_uav_forces_lanes(const PairBatch<S, N>& b, const InterUavParam
     const L scale = select(dg > d_u, attract, repel);
     L f[3];
     for (int c = 0; c < 3; ++c) f[c] = scale * e[c];
-    const L n2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-    const Mask in_range = (dg <= d_max) & ~(dg < d_min);
-    const Mask fast = in_range & (n2 <= limit2) & (n2 < inf);  // bounded()'s fast path
-    for (int c = 0; c < 3; ++c) total[c] = total[c] + select(fast, f[c], zero);
-    const Mask barrier_lanes = barrier_region & (dg < d_min);
-    if ((barrier_lanes | (in_range & ~fast)).any()) {
-      S fs[3][W];
-      for (int c = 0; c < 3; ++c) f[c].store(fs[c]);
-      for (std::size_t i = 0; i < W && k + i < b.size; ++i) {
-        if (barrier_lanes.lane(i)) {
-          sum.add(barrier(b.diff_at(k + i)));
-        } else if (in_range.lane(i) && !fast.lane(i)) {
-          sum.add(bounded(Vec3<S>(fs[0][i], fs[1][i], fs[2][i]), scales.force_limit));
-        }
-      }
-    }
+    lane_sum.add(f, (dg <= d_max) & ~(dg < d_min), barrier_region & (dg < d_min), b.size - k,
+                 scales.force_limit, sum, [&](std::size_t i) { return b.diff_at(k + i); });
   }
-  sum.finite += Vec3<S>(total[0].sum(), total[1].sum(), total[2].sum());
+  lane_sum.finish(sum);
 }
 
 }  // namespace detail

@@ -417,9 +417,7 @@ inline void repulsive_forces_lanes(const RepulsiveTargetTerms<S>& t, const Obsta
   const L pull[3] = {L::broadcast(t.target_pull.x()), L::broadcast(t.target_pull.y()),
                      L::broadcast(t.target_pull.z())};
   const L r_q = L::broadcast(t.r_q), inv_d_max = L::broadcast(t.inv_d_max);
-  const L limit2 = L::broadcast(scales.force_limit * scales.force_limit);
-  const L inf = L::broadcast(std::numeric_limits<S>::infinity());
-  L total[3] = {zero, zero, zero};
+  LaneForceSum<S> lane_sum(scales.force_limit);
   for (std::size_t g = 0; g < groups; ++g) {
     const std::size_t k = g * W;
     const L d = L::load(b.distance + k);
@@ -428,24 +426,10 @@ inline void repulsive_forces_lanes(const RepulsiveTargetTerms<S>& t, const Obsta
     const L bk = stage[g] * kd, a = r_q * inv_d * inv_d;
     L f[3];
     for (int c = 0; c < 3; ++c) f[c] = bk * (a * L::load(b.gradient[c] + k) - kd * pull[c]);
-    const L n2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-    const Mask in_region = (d > d_min) & (d <= d_max);
-    const Mask fast = in_region & (n2 <= limit2) & (n2 < inf);  // bounded()'s fast path
-    for (int c = 0; c < 3; ++c) total[c] = total[c] + select(fast, f[c], zero);
-    const Mask barrier_lanes = d <= d_min;
-    if ((barrier_lanes | (in_region & ~fast)).any()) {
-      S fs[3][W];
-      for (int c = 0; c < 3; ++c) f[c].store(fs[c]);
-      for (std::size_t i = 0; i < W && k + i < b.size; ++i) {
-        if (barrier_lanes.lane(i)) {
-          sum.add(detail::barrier(b.normal_at(k + i)));
-        } else if (in_region.lane(i) && !fast.lane(i)) {
-          sum.add(bounded(Vec3<S>(fs[0][i], fs[1][i], fs[2][i]), scales.force_limit));
-        }
-      }
-    }
+    lane_sum.add(f, (d > d_min) & (d <= d_max), d <= d_min, b.size - k, scales.force_limit, sum,
+                 [&](std::size_t i) { return b.normal_at(k + i); });
   }
-  sum.finite += Vec3<S>(total[0].sum(), total[1].sum(), total[2].sum());
+  lane_sum.finish(sum);
 }
 
 }  // namespace detail
