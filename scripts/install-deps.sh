@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Install the Debian packages iapf needs, only those missing. Idempotent; silent when all present.
+#   scripts/install-deps.sh [PACKAGE ...]     further packages a caller needs (e.g. test.sh's
+#                                             sanitizer build: clang-14 and its runtimes)
 # Set IAPF_SKIP_DEPS=1 to skip (e.g. a machine whose packages are managed elsewhere).
 set -euo pipefail
 
@@ -17,6 +19,7 @@ packages=(
   ccache
   python3-jsonschema
   python3-yaml
+  "$@"
 )
 
 if [[ "${IAPF_SKIP_DEPS:-0}" == 1 ]]; then

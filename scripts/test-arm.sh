@@ -13,7 +13,8 @@
 #
 # Installs the toolchains first (scripts/install-arm.sh; IAPF_SKIP_DEPS=1: only check). Exit 77
 # when they are missing and cannot be installed (ctest SKIP_RETURN_CODE), 1 on any failure.
-# Environment: IAPF_ARM_JOBS (build parallelism, default 1), IAPF_ARM_BUILD_TYPE (default
+# Environment: IAPF_ARM_JOBS (build and ctest parallelism, default every core: the host's ctest
+# -j2 runs this next to other tests, but it is the longest of them), IAPF_ARM_BUILD_TYPE (default
 # Release, as scripts/test.sh's host build), IAPF_ARM_TEST_ARGS (extra arguments for the Catch2
 # runner, e.g. a test spec for a partial run: '~*brute-force*').
 set -euo pipefail
@@ -67,10 +68,12 @@ aarch64() {
     -DCMAKE_TOOLCHAIN_FILE="$root/cmake/toolchains/aarch64-linux-gnu.cmake" \
     -DCMAKE_BUILD_TYPE="${IAPF_ARM_BUILD_TYPE:-Release}" -DIAPF_ARM_TEST_ARGS="${IAPF_ARM_TEST_ARGS:-}" \
     >/dev/null
-  cmake --build "$build" -j"${IAPF_ARM_JOBS:-1}"
+  local jobs=${IAPF_ARM_JOBS:-$(nproc)}
+  cmake --build "$build" -j"$jobs"
   local t1=$SECONDS
   echo "== aarch64: built in $((t1 - t0)) s"
-  ctest --test-dir "$build" --output-on-failure --no-tests=error
+  # Two cases (tests/arm/CMakeLists.txt): the obstacle geometry's and the others, side by side.
+  ctest --test-dir "$build" --output-on-failure --no-tests=error -j"$jobs"
   echo "== aarch64: PASS (build $((t1 - t0)) s, tests under qemu $((SECONDS - t1)) s)"
 }
 

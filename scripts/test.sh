@@ -10,7 +10,7 @@
 # default -O1; empty: -O3 like everything else),
 # IAPF_SKIP_DEPS=1, IAPF_TEST_PYTHON=0 (no Python module, no .venv/), IAPF_CCACHE=0 (no
 # compiler cache), IAPF_ASAN_FLAGS (sanitizer build's optimisation/debug flags, default
-# "-O1 -g1").
+# "-O1 -g1"), IAPF_ASAN_CXX (sanitizer build's compiler, default clang++-14, installed here).
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -21,7 +21,16 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   shift
 fi
 
-bash scripts/install-deps.sh
+# The sanitizer build's compiler (IAPF_ASAN_CXX, default clang++-14, Debian's clang-14 with its
+# sanitizer runtimes in libclang-rt-14-dev): it compiles that build in less than half of GCC's
+# time (docs/performance.md, "The test command's time"). GCC when it cannot build a sanitized
+# program.
+asan_cxx="${IAPF_ASAN_CXX:-clang++-14}"
+if [[ "$sanitize" == 1 && "$asan_cxx" == clang++-14 ]]; then
+  bash scripts/install-deps.sh clang-14 libclang-rt-14-dev
+else
+  bash scripts/install-deps.sh
+fi
 
 # Every core for ctest too (the suite passes with -j$(nproc)); CTEST_PARALLEL_LEVEL overrides.
 export CTEST_PARALLEL_LEVEL="${CTEST_PARALLEL_LEVEL:-$(nproc)}"
@@ -37,6 +46,20 @@ if [[ "$sanitize" == 1 ]]; then
   # (Explicit, so that a build-asan/ configured before session 8 with OFF follows too.)
   cfg=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=${IAPF_ASAN_FLAGS:--O1 -g1}"
        -DIAPF_SANITIZE=ON -DIAPF_TEST_UNITY_BUILD=ON)
+  if echo 'int main() { return 0; }' |
+      "$asan_cxx" -x c++ -fsanitize=address,undefined - -o /dev/null >/dev/null 2>&1; then
+    asan_path="$(command -v "$asan_cxx")"
+  else
+    echo "test.sh: $asan_cxx cannot build a sanitized program: the sanitizer build uses c++" >&2
+    asan_path="$(command -v c++)"
+  fi
+  # A tree configured with another compiler is configured afresh (CMake keeps the first one).
+  if [[ -f "$build_dir/CMakeCache.txt" ]] &&
+      ! grep -qx "CMAKE_CXX_COMPILER:[A-Z]*=$asan_path" "$build_dir/CMakeCache.txt"; then
+    echo "test.sh: $build_dir/ was configured with another compiler: configuring it afresh" >&2
+    rm -rf "$build_dir/CMakeCache.txt" "$build_dir/CMakeFiles"
+  fi
+  cfg+=("-DCMAKE_CXX_COMPILER=$asan_path")
   export ASAN_OPTIONS="${ASAN_OPTIONS:-strict_string_checks=1:detect_stack_use_after_return=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 else

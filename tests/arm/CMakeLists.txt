@@ -65,11 +65,21 @@ target_link_libraries(iapf_core_tests PRIVATE iapf_core_arm)
 target_include_directories(iapf_core_tests PRIVATE "${IAPF_SOURCE_DIR}/tests")
 target_include_directories(iapf_core_tests SYSTEM PRIVATE "${_catch_dir}")
 target_compile_definitions(iapf_core_tests PRIVATE IAPF_SOURCE_DIR="${IAPF_SOURCE_DIR}")
-target_compile_options(iapf_core_tests PRIVATE ${_warnings})
-set_target_properties(iapf_core_tests PROPERTIES CXX_EXTENSIONS OFF)
-# One ctest case for the whole binary (Catch2's discovery would start qemu once per TEST_CASE).
-add_test(NAME core_tests COMMAND iapf_core_tests --warn NoTests ${IAPF_ARM_TEST_ARGS})
-set_tests_properties(core_tests PROPERTIES TIMEOUT 600)
+# -Wno-psabi: GCC's note that std::pair<double, double> is passed differently since GCC 10.1 (an
+# ABI change of the platform's, irrelevant to a test program built by one compiler).
+target_compile_options(iapf_core_tests PRIVATE ${_warnings} -Wno-psabi)
+# In batches of 8 files per translation unit, as the host's iapf_core_tests (tests/CMakeLists.txt):
+# 12 translation units at -O3 took 293 s on one core, 2 batches 94 s on two.
+set_target_properties(iapf_core_tests PROPERTIES CXX_EXTENSIONS OFF
+                      UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+# Two ctest cases, not one per TEST_CASE (Catch2's discovery would start qemu for each), so that
+# ctest -j2 runs them side by side: under qemu the obstacle geometry's dense sweeps take ~65 s,
+# everything else ~35 s. "[obstacles]" and "~[obstacles]" together select every test case.
+add_test(NAME core_tests.obstacles
+         COMMAND iapf_core_tests --warn NoTests "[obstacles]" ${IAPF_ARM_TEST_ARGS})
+add_test(NAME core_tests.others
+         COMMAND iapf_core_tests --warn NoTests "~[obstacles]" ${IAPF_ARM_TEST_ARGS})
+set_tests_properties(core_tests.obstacles core_tests.others PROPERTIES TIMEOUT 600)
 
 # The controller's no-allocation proof, assertions on (Eigen's malloc check is an eigen_assert).
 add_executable(iapf_no_alloc_core "${IAPF_SOURCE_DIR}/tests/no_alloc/no_alloc_core.cpp")
