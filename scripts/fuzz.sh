@@ -67,16 +67,31 @@ for f in "$root"/src/cli/*.cpp; do
   esac
 done
 
-build_one() {  # name, sources..., -- extra link args
-  local name=$1
-  shift
-  echo "fuzz: building $name"
-  "$cxx" "${common[@]}" "$@" -o "$build/$name"
-}
-
-build_one fuzz_scenario_loader "$root/fuzz/fuzz_scenario_loader.cpp" "${loader_sources[@]}" \
-  -lyaml-cpp "${libs[@]}"
-build_one fuzz_control_step "$root/fuzz/fuzz_control_step.cpp" "${libs[@]}"
+# Every source compiled to its own object, on every core (one clang per target took ~150 s of
+# one core's time on a slow VM), then each target linked. The flags go through a response file,
+# quoted, so that xargs can hand them to each compile.
+ncpu="$(nproc)"
+mkdir -p "$build/obj"
+rsp="$build/flags.rsp"
+: >"$rsp"
+for a in "${common[@]}"; do
+  a=${a//\\/\\\\}
+  printf '"%s"\n' "${a//\"/\\\"}" >>"$rsp"
+done
+object_of() { local b; b=$(basename "$1"); echo "$build/obj/${b%.cpp}.o"; }
+sources=("$root/fuzz/fuzz_scenario_loader.cpp" "$root/fuzz/fuzz_control_step.cpp"
+         "${loader_sources[@]}")
+echo "fuzz: compiling ${#sources[@]} sources on $ncpu cores"
+for src in "${sources[@]}"; do printf '%s\0%s\0' "$src" "$(object_of "$src")"; done |
+  xargs -0 -n 2 -P "$ncpu" sh -c 'exec "$0" @"$1" -c "$2" -o "$3"' "$cxx" "$rsp" ||
+  { echo "fuzz: error: a fuzz target's source did not compile" >&2; exit 2; }
+loader_objects=()
+for src in "${loader_sources[@]}"; do loader_objects+=("$(object_of "$src")"); done
+echo "fuzz: linking fuzz_scenario_loader, fuzz_control_step"
+"$cxx" "${common[@]}" "$(object_of "$root/fuzz/fuzz_scenario_loader.cpp")" "${loader_objects[@]}" \
+  -lyaml-cpp "${libs[@]}" -o "$build/fuzz_scenario_loader"
+"$cxx" "${common[@]}" "$(object_of "$root/fuzz/fuzz_control_step.cpp")" "${libs[@]}" \
+  -o "$build/fuzz_control_step"
 
 parallel=()
 if [[ "$jobs" -gt 1 ]]; then
@@ -92,25 +107,49 @@ for d in "${seeds_scenario_loader[@]}"; do
   [[ -d "$d" ]] || { echo "fuzz: error: seed directory $d is missing" >&2; exit 2; }
 done
 
-status=0
-for target in scenario_loader control_step; do
-  work="$build/corpus/$target"
+# One fuzzing process per target (IAPF_FUZZ_JOBS=1, CI's case): the targets side by side, each
+# into its own log, printed when both have ended. Several per target (scripts/fuzz-long.sh: every
+# core each): one target after the other, streamed, as libFuzzer's workers write fuzz-N.log in
+# the current directory.
+run_target() {  # target [log]
+  local target=$1 work="$build/corpus/$1" seeds_var="seeds_${1}[@]"
+  local seeds=("${!seeds_var}")
   mkdir -p "$work"
-  seeds_var="seeds_${target}[@]"
-  seeds=("${!seeds_var}")
   echo "fuzz: running fuzz_$target for ${seconds}s from $(find "${seeds[@]}" -maxdepth 1 -type f |
     wc -l) seed files in ${#seeds[@]} directories"
   # ASan: leaks count; UBSan: print the report and stop at the first.
-  if ! ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1:${ASAN_OPTIONS:-}" \
-       UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}" \
-       "$build/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-         -max_len=8192 -print_final_stats=1 "${parallel[@]}" \
-         -artifact_prefix="$build/artifacts/$target-" \
-         "$work" "${seeds[@]}"; then
-    echo "fuzz: FAILED: fuzz_$target found a problem; inputs in $build/artifacts/" >&2
-    status=1
-  fi
-done
+  ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1:${ASAN_OPTIONS:-}" \
+    UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}" \
+    "$build/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=8192 -print_final_stats=1 "${parallel[@]}" \
+      -artifact_prefix="$build/artifacts/$target-" \
+      "$work" "${seeds[@]}"
+}
+targets=(scenario_loader control_step)
+status=0
+failed() {
+  echo "fuzz: FAILED: fuzz_$1 found a problem; inputs in $build/artifacts/" >&2
+  status=1
+}
+if [[ "$jobs" -eq 1 ]]; then
+  pids=()
+  for target in "${targets[@]}"; do
+    run_target "$target" >"$build/fuzz_$target.log" 2>&1 &
+    pids+=($!)
+  done
+  for k in "${!targets[@]}"; do
+    target=${targets[$k]}
+    rc=0
+    wait "${pids[$k]}" || rc=$?
+    echo "== fuzz_$target (exit $rc), $build/fuzz_$target.log:"
+    cat "$build/fuzz_$target.log"
+    [[ $rc -eq 0 ]] || failed "$target"
+  done
+else
+  for target in "${targets[@]}"; do
+    run_target "$target" || failed "$target"
+  done
+fi
 if [[ $status -eq 0 ]]; then
   echo "fuzz: ok: no crash, hang or sanitizer report in ${seconds}s per target"
 fi
