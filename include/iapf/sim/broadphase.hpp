@@ -101,7 +101,8 @@ class Broadphase {
     const auto list_pass = [&](const Vec3<S>&, S, const auto& visit) {
       for (const std::uint32_t j : candidates) visit(j, states[j].position);
     };
-    return sense_over(states, self, range, safety, list_pass, true, sensed, close);
+    return sense_over(states, self, range, safety, list_pass, true, sensed, close,
+                      candidates.size());
   }
 
   /// Appends to `out`, in increasing order, every UAV j != self whose position is within
@@ -212,16 +213,22 @@ class Broadphase {
 
   /// The pass behind sense() and sense_listed(): `candidates(p, r, visit)` calls
   /// visit(j, x_j) for a superset of the UAVs within r of p, in increasing j when `in_order`
-  /// (then nothing needs sorting).
+  /// (then nothing needs sorting). `at_most`, when known (a list's length), bounds the visits:
+  /// the sensed ids are then written into room made once, not pushed one by one (GCC keeps
+  /// push_back's growth path out of line: a call per sensed UAV, ~4 % of a swarm step).
   template <class Candidates>
   Nearest<S> sense_over(Span<const AgentState<S>> states, std::size_t self, S range, S safety,
                         const Candidates& candidates, bool in_order,
-                        std::vector<std::uint32_t>& sensed,
-                        std::vector<IndexPair>& close) const {
+                        std::vector<std::uint32_t>& sensed, std::vector<IndexPair>& close,
+                        std::size_t at_most = 0) const {
     const Vec3<S>& p = states[self].position;
     if (!detail::all_finite(p)) return {};  // at no distance from anyone: senses nothing
     const std::size_t first_sensed = sensed.size(), first_close = close.size();
     const bool fused = safety <= range;
+    const bool bounded = at_most > 0;
+    if (bounded) sensed.resize(first_sensed + at_most);
+    std::uint32_t* const room = bounded ? sensed.data() + first_sensed : nullptr;
+    std::size_t written = 0;
     Nearest<S> best;
     const S r = range + detail::query_slack(range, p.cwiseAbs().maxCoeff());
     const S r2 = r * r;
@@ -233,10 +240,16 @@ class Broadphase {
       if (!(d2 <= r2) || j == self || !detail::all_finite(q)) return;
       const S d = std::sqrt(d2);
       if (best.improved_by(d, static_cast<int>(j))) best = {d, static_cast<int>(j)};
-      if (d <= range) sensed.push_back(static_cast<std::uint32_t>(j));
+      if (d <= range) {
+        if (bounded)
+          room[written++] = static_cast<std::uint32_t>(j);
+        else
+          sensed.push_back(static_cast<std::uint32_t>(j));
+      }
       if (fused && j > self && d < safety)
         close.emplace_back(static_cast<std::uint32_t>(self), static_cast<std::uint32_t>(j));
     });
+    if (bounded) sensed.resize(first_sensed + written);
     if (!in_order)
       std::sort(sensed.begin() + static_cast<std::ptrdiff_t>(first_sensed), sensed.end());
     if (fused && best.index >= 0 && best.distance <= range) {  // the pass held the whole ball
