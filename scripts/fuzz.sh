@@ -111,7 +111,7 @@ done
 # into its own log, printed when both have ended. Several per target (scripts/fuzz-long.sh: every
 # core each): one target after the other, streamed, as libFuzzer's workers write fuzz-N.log in
 # the current directory.
-run_target() {  # target [log]
+run_target() {  # target
   local target=$1 work="$build/corpus/$1" seeds_var="seeds_${1}[@]"
   local seeds=("${!seeds_var}")
   mkdir -p "$work"

@@ -21,15 +21,16 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   shift
 fi
 
-# The sanitizer build's compiler (IAPF_ASAN_CXX, default clang++-14, Debian's clang-14 with its
+bash scripts/install-deps.sh
+
+# The sanitizer build's compiler (IAPF_ASAN_CXX, default clang++-14, Debian 12's clang-14 with its
 # sanitizer runtimes in libclang-rt-14-dev): it compiles that build in less than half of GCC's
-# time (docs/performance.md, "The test command's time"). GCC when it cannot build a sanitized
-# program.
+# time (docs/performance.md, "The test command's time"). Installed when missing if it can be (as
+# root or with sudo); GCC when clang cannot build a sanitized program.
 asan_cxx="${IAPF_ASAN_CXX:-clang++-14}"
 if [[ "$sanitize" == 1 && "$asan_cxx" == clang++-14 ]]; then
-  bash scripts/install-deps.sh clang-14 libclang-rt-14-dev
-else
-  bash scripts/install-deps.sh
+  bash scripts/install-deps.sh clang-14 libclang-rt-14-dev ||
+    echo "test.sh: clang-14 could not be installed (see above)" >&2
 fi
 
 # Every core for ctest too (the suite passes with -j$(nproc)); CTEST_PARALLEL_LEVEL overrides.

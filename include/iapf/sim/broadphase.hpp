@@ -215,7 +215,8 @@ class Broadphase {
   /// visit(j, x_j) for a superset of the UAVs within r of p, in increasing j when `in_order`
   /// (then nothing needs sorting). `at_most`, when known (a list's length), bounds the visits:
   /// the sensed ids are then written into room made once, not pushed one by one (GCC keeps
-  /// push_back's growth path out of line: a call per sensed UAV, ~4 % of a swarm step).
+  /// push_back's growth path out of line: a call per sensed UAV, ~4 % of the swarm's control
+  /// pass, docs/performance.md).
   template <class Candidates>
   Nearest<S> sense_over(Span<const AgentState<S>> states, std::size_t self, S range, S safety,
                         const Candidates& candidates, bool in_order,
