@@ -35,7 +35,9 @@ struct Box3 {
   }
   /// Squared Euclidean distance from p to the box (0 inside). A lower bound of the distance from p
   /// to anything the box bounds. NaN for a NaN p (which is then culled by every query).
-  S squared_distance(const Vec3<S>& p) const noexcept {
+  // Always inlined: the broadphase loops call it once per candidate, and GCC 12 -O3 kept it out
+  // of line in the per-obstacle nearest-UAV search (docs/performance.md, session 9).
+  EIGEN_ALWAYS_INLINE S squared_distance(const Vec3<S>& p) const noexcept {
     // The max form: the comparisons of a broadphase query are unpredictable and mispredictions
     // dominated the branchy form (docs/performance.md). GCC 12 -O3 (x86-64, SSE2) makes maxpd of
     // the first two lanes in double and still branches on the third, and on all three in float.
