@@ -87,19 +87,21 @@ template <class S>
 struct LaneForceSum {
   using L = Lanes<S>;
   using Mask = typename L::Mask;
+  S force_limit;
   L total[3];
   L limit2, inf;
 
-  explicit LaneForceSum(S force_limit) noexcept
-      : total{L::broadcast(S(0)), L::broadcast(S(0)), L::broadcast(S(0))},
-        limit2(L::broadcast(force_limit * force_limit)),
+  explicit LaneForceSum(S limit) noexcept
+      : force_limit(limit),
+        total{L::broadcast(S(0)), L::broadcast(S(0)), L::broadcast(S(0))},
+        limit2(L::broadcast(limit * limit)),
         inf(L::broadcast(std::numeric_limits<S>::infinity())) {}
 
   /// One group's forces f: the lanes in range whose |f| is within the cap go to the lane sums
   /// (bounded()'s fast path), the others in range through bounded() into `sum`, the barrier lanes
   /// as barrier(outward(i)). Only the first `count` lanes are bodies (the rest are padding).
   template <class Outward>
-  void add(const L (&f)[3], Mask in_range, Mask barrier_lanes, std::size_t count, S force_limit,
+  void add(const L (&f)[3], Mask in_range, Mask barrier_lanes, std::size_t count,
            ForceSum<S>& sum, Outward&& outward) noexcept {
     const L zero = L::broadcast(S(0));
     const L n2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];

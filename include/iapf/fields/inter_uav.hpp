@@ -235,8 +235,8 @@ inline void inter_uav_forces_lanes(const PairBatch<S, N>& b, const InterUavParam
     const L scale = select(dg > d_u, attract, repel);
     L f[3];
     for (int c = 0; c < 3; ++c) f[c] = scale * e[c];
-    lane_sum.add(f, (dg <= d_max) & ~(dg < d_min), barrier_region & (dg < d_min), b.size - k,
-                 scales.force_limit, sum, [&](std::size_t i) { return b.diff_at(k + i); });
+    lane_sum.add(f, (dg <= d_max) & ~(dg < d_min), barrier_region & (dg < d_min), b.size - k, sum,
+                 [&](std::size_t i) { return b.diff_at(k + i); });
   }
   lane_sum.finish(sum);
 }

@@ -426,7 +426,7 @@ inline void repulsive_forces_lanes(const RepulsiveTargetTerms<S>& t, const Obsta
     const L bk = stage[g] * kd, a = r_q * inv_d * inv_d;
     L f[3];
     for (int c = 0; c < 3; ++c) f[c] = bk * (a * L::load(b.gradient[c] + k) - kd * pull[c]);
-    lane_sum.add(f, (d > d_min) & (d <= d_max), d <= d_min, b.size - k, scales.force_limit, sum,
+    lane_sum.add(f, (d > d_min) & (d <= d_max), d <= d_min, b.size - k, sum,
                  [&](std::size_t i) { return b.normal_at(k + i); });
   }
   lane_sum.finish(sum);
